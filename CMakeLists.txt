@@ -1,0 +1,34 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+cmake_minimum_required(VERSION 3.18)
+project(granular_collapse VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+add_compile_options(-Wall -Wextra)
+
+# All dependencies come from Debian packages (see README / scripts/setup.sh).
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(GTest REQUIRED)
+# The project's Python code runs on Debian's interpreter, which is where
+# python3-h5py, -numpy, -matplotlib, -scipy and -pytest install.
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python with Debian's python3-* packages")
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+enable_testing()
+
+add_subdirectory(common)
+add_subdirectory(sph)
+add_subdirectory(liggghts_plugin)
+add_subdirectory(tests)

@@ -1,0 +1,751 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+//
+// Case reader: schema-driven validation, include chains, defaults, cross-key
+// rules and derived quantities. The Python twin is scripts/collapse/case.py;
+// keep the two in step (tests/python/test_case_agreement.py checks them).
+#include "common/case.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <variant>
+
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+namespace collapse {
+
+extern const char* const kCaseSchemaText;  // generated from common/case_schema.toml
+
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kPi = 3.14159265358979323846;
+
+// ------------------------------------------------------------------ schema
+enum class Type { Float, Int, Bool, String };
+using Value = std::variant<double, long, bool, std::string>;
+
+struct Range {
+  bool present = false;
+  double lo = -INFINITY, hi = INFINITY;
+  bool lo_incl = false, hi_incl = false;
+  std::string text;  // as written in the schema, e.g. "[0, 90)"
+  bool contains(double v) const {
+    if (!present) return true;
+    if (std::isnan(v)) return false;
+    bool lo_ok = lo_incl ? v >= lo : v > lo;
+    bool hi_ok = hi_incl ? v <= hi : v < hi;
+    return lo_ok && hi_ok;
+  }
+};
+
+struct KeySpec {
+  std::string section;  // "" for top level
+  std::string key;
+  std::string full;     // "section.key" or "key"
+  Type type = Type::Float;
+  std::optional<Value> def;
+  bool required = false;
+  Range range;
+  std::vector<std::string> choices;
+  std::string unit;
+};
+
+const char* type_name(Type t) {
+  switch (t) {
+    case Type::Float: return "a float";
+    case Type::Int: return "an integer";
+    case Type::Bool: return "a boolean";
+    case Type::String: return "a string";
+  }
+  return "?";
+}
+
+Range parse_range(const std::string& s) {
+  Range r;
+  r.present = true;
+  r.text = s;
+  auto trim = [](std::string x) {
+    x.erase(0, x.find_first_not_of(" \t"));
+    x.erase(x.find_last_not_of(" \t") + 1);
+    return x;
+  };
+  auto comma = s.find(',');
+  if (s.size() < 5 || comma == std::string::npos) throw std::logic_error("bad schema range " + s);
+  r.lo_incl = s.front() == '[';
+  r.hi_incl = s.back() == ']';
+  std::string lo = trim(s.substr(1, comma - 1)), hi = trim(s.substr(comma + 1, s.size() - comma - 2));
+  r.lo = (lo == "-inf") ? -INFINITY : std::stod(lo);
+  r.hi = (hi == "inf") ? INFINITY : std::stod(hi);
+  return r;
+}
+
+std::optional<Value> node_value(const toml::node& n, Type t) {
+  switch (t) {
+    case Type::Float:
+      if (auto v = n.value_exact<double>()) return Value(*v);
+      if (auto v = n.value_exact<int64_t>()) return Value(static_cast<double>(*v));
+      return std::nullopt;
+    case Type::Int:
+      if (auto v = n.value_exact<int64_t>()) return Value(static_cast<long>(*v));
+      return std::nullopt;
+    case Type::Bool:
+      if (auto v = n.value_exact<bool>()) return Value(*v);
+      return std::nullopt;
+    case Type::String:
+      if (auto v = n.value_exact<std::string>()) return Value(*v);
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+struct Schema {
+  std::vector<KeySpec> keys;  // schema order
+  std::map<std::string, std::size_t> index;
+  std::set<std::string> sections;
+
+  const KeySpec* find(const std::string& full) const {
+    auto it = index.find(full);
+    return it == index.end() ? nullptr : &keys[it->second];
+  }
+};
+
+void add_spec(Schema& s, const std::string& section, const std::string& key, const toml::table& t) {
+  KeySpec k;
+  k.section = section;
+  k.key = key;
+  k.full = section.empty() ? key : section + "." + key;
+  std::string type = t["type"].value_or(std::string("float"));
+  if (type == "float") k.type = Type::Float;
+  else if (type == "int") k.type = Type::Int;
+  else if (type == "bool") k.type = Type::Bool;
+  else if (type == "string") k.type = Type::String;
+  else throw std::logic_error("schema: bad type for " + k.full);
+  k.required = t["required"].value_or(false);
+  if (auto r = t["range"].value<std::string>()) k.range = parse_range(*r);
+  if (auto c = t["choices"].as_array())
+    for (auto& e : *c) k.choices.push_back(e.value_or(std::string()));
+  k.unit = t["unit"].value_or(std::string());
+  if (auto d = t.get("default")) {
+    k.def = node_value(*d, k.type);
+    if (!k.def) throw std::logic_error("schema: default of " + k.full + " has the wrong type");
+  }
+  s.index[k.full] = s.keys.size();
+  s.keys.push_back(std::move(k));
+}
+
+const Schema& schema() {
+  static const Schema s = [] {
+    Schema s;
+    toml::table root = toml::parse(kCaseSchemaText);
+    for (auto&& [k, v] : root) {
+      const toml::table* t = v.as_table();
+      if (!t) throw std::logic_error("schema: entry is not a table");
+      if (t->contains("type")) {
+        add_spec(s, "", std::string(k.str()), *t);
+      } else {
+        s.sections.insert(std::string(k.str()));
+        for (auto&& [kk, vv] : *t) add_spec(s, std::string(k.str()), std::string(kk.str()), *vv.as_table());
+      }
+    }
+    return s;
+  }();
+  return s;
+}
+
+// ------------------------------------------------------------------ messages
+std::string format_number(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (std::isnan(v)) return "nan";
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string format_value(const Value& v) {
+  struct V {
+    std::string operator()(double d) const { return format_number(d); }
+    std::string operator()(long i) const { return std::to_string(i); }
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(const std::string& s) const { return "\"" + s + "\""; }
+  };
+  return std::visit(V{}, v);
+}
+
+std::string node_text(const toml::node& n) {
+  std::ostringstream os;
+  if (n.is_string()) os << '"' << *n.value<std::string>() << '"';
+  else if (n.is_table()) os << "(a table)";
+  else if (n.is_array()) os << "(an array)";
+  else n.visit([&](auto&& x) { os << x; });
+  return os.str();
+}
+
+std::string allowed_text(const KeySpec& k) {
+  std::string s;
+  if (!k.choices.empty()) {
+    s = "one of";
+    for (std::size_t i = 0; i < k.choices.size(); ++i) s += (i ? ", \"" : " \"") + k.choices[i] + "\"";
+  } else if (k.range.present) {
+    s = "allowed range " + k.range.text;
+  } else {
+    s = std::string("any ") + (k.type == Type::Float ? "float" : k.type == Type::Int ? "integer" : k.type == Type::Bool ? "boolean" : "string");
+  }
+  if (!k.unit.empty()) s += " (" + k.unit + ")";
+  return s;
+}
+
+std::string where(const std::string& file, int line) {
+  return line > 0 ? file + ":" + std::to_string(line) : file;
+}
+
+[[noreturn]] void fail(const std::string& file, int line, const std::string& msg) {
+  throw CaseError(where(file, line) + ": " + msg);
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// The closest schema name (keys, and section names for a section), if close enough.
+std::string did_you_mean(const std::string& full) {
+  const Schema& s = schema();
+  std::string best;
+  std::size_t bestd = 1000;
+  auto consider = [&](const std::string& cand) {
+    std::size_t d = edit_distance(full, cand);
+    if (d < bestd) { bestd = d; best = cand; }
+  };
+  for (auto& k : s.keys) consider(k.full);
+  for (auto& sec : s.sections) consider(sec);
+  std::size_t limit = std::max<std::size_t>(2, full.size() / 3);
+  if (bestd <= limit) return " (did you mean '" + best + "'?)";
+  return "";
+}
+
+// ------------------------------------------------------------------ reading
+struct Entry {
+  Value value;
+  std::string file;
+  int line = 0;
+};
+using Flat = std::map<std::string, Entry>;
+
+int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+
+void check_and_store(const KeySpec& k, const toml::node& n, const std::string& file, Flat& out) {
+  int line = line_of(n);
+  auto v = node_value(n, k.type);
+  if (!v)
+    fail(file, line, k.full + " = " + node_text(n) + " has the wrong type: expected " + type_name(k.type) +
+                         ", " + allowed_text(k));
+  if (k.type == Type::Float || k.type == Type::Int) {
+    double d = k.type == Type::Float ? std::get<double>(*v) : static_cast<double>(std::get<long>(*v));
+    if (!k.range.contains(d))
+      fail(file, line, k.full + " = " + format_value(*v) + " is out of range: " + allowed_text(k));
+  }
+  if (!k.choices.empty()) {
+    const auto& s = std::get<std::string>(*v);
+    if (std::find(k.choices.begin(), k.choices.end(), s) == k.choices.end())
+      fail(file, line, k.full + " = \"" + s + "\" is not allowed: " + allowed_text(k));
+  }
+  out[k.full] = Entry{*v, file, line};
+}
+
+void read_file_into(const fs::path& path, Flat& out, std::vector<std::string>& stack, const std::string& from_file,
+                    int from_line) {
+  const Schema& s = schema();
+  std::string file = path.string();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    if (stack.empty()) throw CaseError(file + ": cannot open case file (no such file)");
+    fail(from_file, from_line, "include = \"" + file + "\": file not found");
+  }
+  std::string canon = fs::weakly_canonical(path, ec).string();
+  if (std::find(stack.begin(), stack.end(), canon) != stack.end())
+    fail(from_file, from_line, "include cycle: \"" + file + "\" includes itself");
+  stack.push_back(canon);
+
+  toml::table root;
+  try {
+    root = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    auto b = e.source().begin;
+    throw CaseError(file + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                    ": TOML syntax error: " + std::string(e.description()));
+  }
+
+  // The base first, then this file overrides it.
+  if (auto inc = root.get("include")) {
+    auto p = inc->value_exact<std::string>();
+    if (!p) fail(file, line_of(*inc), "include = " + node_text(*inc) + " has the wrong type: expected a string (a path)");
+    fs::path ip = path.parent_path() / *p;
+    read_file_into(ip, out, stack, file, line_of(*inc));
+  }
+
+  for (auto&& [kname, node] : root) {
+    std::string key(kname.str());
+    if (key == "include") continue;
+    if (const KeySpec* k = s.find(key); k && k->section.empty()) {
+      check_and_store(*k, node, file, out);
+      continue;
+    }
+    if (s.sections.count(key)) {
+      const toml::table* t = node.as_table();
+      if (!t) fail(file, line_of(node), "'" + key + "' must be a table ([" + key + "]), got " + node_text(node));
+      for (auto&& [sk, sn] : *t) {
+        std::string full = key + "." + std::string(sk.str());
+        const KeySpec* k = s.find(full);
+        if (!k) fail(file, line_of(sn), "unknown key '" + full + "'" + did_you_mean(full));
+        check_and_store(*k, sn, file, out);
+      }
+      continue;
+    }
+    fail(file, line_of(node), "unknown key '" + key + "'" + did_you_mean(key));
+  }
+  stack.pop_back();
+}
+
+double num(const Flat& f, const std::string& k) {
+  const Value& v = f.at(k).value;
+  if (auto d = std::get_if<double>(&v)) return *d;
+  return static_cast<double>(std::get<long>(v));
+}
+bool has(const Flat& f, const std::string& k) { return f.count(k) != 0; }
+
+double deg2rad(double d) { return d * kPi / 180.0; }
+
+double damping_coefficient(double meff, double k, double e) {
+  if (e >= 1.0) return 0.0;
+  double le = std::log(e);
+  return 2.0 * std::sqrt(meff * k) * (-le) / std::sqrt(kPi * kPi + le * le);
+}
+
+double contact_duration(double meff, double k, double gamma) {
+  double w2 = k / meff - (gamma / (2.0 * meff)) * (gamma / (2.0 * meff));
+  return kPi / std::sqrt(w2);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ public helpers
+const std::string& case_schema_text() {
+  static const std::string s(kCaseSchemaText);
+  return s;
+}
+
+std::vector<LatticePoint> sph_lattice(double r_i, double h_i, double dx) {
+  std::vector<LatticePoint> pts;
+  const long n = static_cast<long>(std::ceil(r_i / dx)) + 1;
+  const double r2 = r_i * r_i;
+  for (long k = 0;; ++k) {
+    const double z = (static_cast<double>(k) + 0.5) * dx;
+    if (!(z < h_i)) break;
+    for (long j = -n; j < n; ++j) {
+      const double y = (static_cast<double>(j) + 0.5) * dx;
+      for (long i = -n; i < n; ++i) {
+        const double x = (static_cast<double>(i) + 0.5) * dx;
+        if (x * x + y * y < r2) pts.push_back({x, y, z});
+      }
+    }
+  }
+  return pts;
+}
+
+void drucker_prager_constants(DpMatching m, double phi_deg, double c, double& alpha_phi, double& k_c) {
+  const double phi = deg2rad(phi_deg);
+  switch (m) {
+    case DpMatching::plane_strain: {
+      const double t = std::tan(phi);
+      const double d = std::sqrt(9.0 + 12.0 * t * t);
+      alpha_phi = t / d;
+      k_c = 3.0 * c / d;
+      break;
+    }
+    case DpMatching::compression_cone: {
+      const double s = std::sin(phi);
+      alpha_phi = 2.0 * s / (std::sqrt(3.0) * (3.0 - s));
+      k_c = 6.0 * c * std::cos(phi) / (std::sqrt(3.0) * (3.0 - s));
+      break;
+    }
+    case DpMatching::extension_cone: {
+      const double s = std::sin(phi);
+      alpha_phi = 2.0 * s / (std::sqrt(3.0) * (3.0 + s));
+      k_c = 6.0 * c * std::cos(phi) / (std::sqrt(3.0) * (3.0 + s));
+      break;
+    }
+  }
+}
+
+// ------------------------------------------------------------------ resolving
+namespace {
+
+Case resolve(Flat f, const std::string& top_file) {
+  const Schema& s = schema();
+  // Required keys and defaults.
+  for (const auto& k : s.keys) {
+    if (k.full == "include") continue;
+    if (has(f, k.full)) continue;
+    if (k.required)
+      throw CaseError(top_file + ": missing required key '" + k.full + "' (" + std::string(type_name(k.type)) +
+                      ", " + allowed_text(k) + ")");
+    if (k.def) f[k.full] = Entry{*k.def, "(default)", 0};
+  }
+  auto err_at = [&](const std::string& key, const std::string& msg) -> CaseError {
+    auto it = f.find(key);
+    if (it != f.end() && it->second.line > 0) return CaseError(where(it->second.file, it->second.line) + ": " + msg);
+    return CaseError(top_file + ": " + msg);
+  };
+
+  Case c;
+  c.source_path = top_file;
+  c.name = has(f, "name") ? std::get<std::string>(f["name"].value) : fs::path(top_file).stem().string();
+  f["name"] = Entry{c.name, "(derived)", 0};
+  c.description = std::get<std::string>(f.at("description").value);
+  c.gravity = num(f, "gravity");
+
+  // geometry: exactly one of aspect_ratio and h_i
+  c.geometry.r_i = num(f, "geometry.r_i");
+  bool ha = has(f, "geometry.aspect_ratio"), hh = has(f, "geometry.h_i");
+  if (ha == hh)
+    throw err_at(ha ? "geometry.h_i" : "geometry.r_i",
+                 ha ? "give exactly one of geometry.aspect_ratio and geometry.h_i, not both"
+                    : "missing required key: give exactly one of geometry.aspect_ratio (h_i/r_i, allowed range (0, inf)) and geometry.h_i (m, allowed range (0, inf))");
+  if (ha) {
+    c.geometry.aspect_ratio = num(f, "geometry.aspect_ratio");
+    c.geometry.h_i = c.geometry.aspect_ratio * c.geometry.r_i;
+  } else {
+    c.geometry.h_i = num(f, "geometry.h_i");
+    c.geometry.aspect_ratio = c.geometry.h_i / c.geometry.r_i;
+  }
+  f["geometry.aspect_ratio"] = Entry{c.geometry.aspect_ratio, "(derived)", 0};
+  f["geometry.h_i"] = Entry{c.geometry.h_i, "(derived)", 0};
+  c.volume = kPi * c.geometry.r_i * c.geometry.r_i * c.geometry.h_i;
+
+  // run
+  const std::string end = std::get<std::string>(f.at("run.end").value);
+  c.run.end = end == "time" ? EndCondition::time : EndCondition::settled;
+  c.run.t_max = num(f, "run.t_max");
+  c.run.output_interval = num(f, "run.output_interval");
+  if (c.run.output_interval > c.run.t_max)
+    throw err_at("run.output_interval", "run.output_interval = " + format_number(c.run.output_interval) +
+                                            " is out of range: allowed (0, run.t_max = " + format_number(c.run.t_max) + "] (s)");
+  c.run.frame_every = static_cast<int>(std::get<long>(f.at("run.frame_every").value));
+  c.run.settle_ke_fraction = num(f, "run.settle_ke_fraction");
+  c.run.settle_min_time = num(f, "run.settle_min_time");
+  c.run.checkpoint_every = static_cast<int>(std::get<long>(f.at("run.checkpoint_every").value));
+
+  // dem (needed before the wall: the quasi-static number uses d_p)
+  DemParams& d = c.dem;
+  d.d_p = num(f, "dem.d_p");
+  d.density = num(f, "dem.density");
+  d.density_scale = num(f, "dem.density_scale");
+  d.poisson = num(f, "dem.poisson");
+  d.friction_angle = num(f, "dem.friction_angle");
+  d.wall_friction_angle = num(f, "dem.wall_friction_angle");
+  d.restitution = num(f, "dem.restitution");
+  d.wall_restitution = num(f, "dem.wall_restitution");
+  d.kn = num(f, "dem.kn");
+  d.ks = num(f, "dem.ks");
+  d.kn_wall = num(f, "dem.kn_wall");
+  d.ks_wall = num(f, "dem.ks_wall");
+  d.rotational_resistance = num(f, "dem.rotational_resistance");
+  d.porosity = num(f, "dem.porosity");
+  d.dt_fraction = num(f, "dem.dt_fraction");
+  d.seed = std::get<long>(f.at("dem.seed").value);
+  d.tallies = std::get<bool>(f.at("dem.tallies").value);
+  d.radius = 0.5 * d.d_p;
+  const double vp = kPi * d.d_p * d.d_p * d.d_p / 6.0;
+  d.mass = d.density * d.density_scale * vp;
+  d.inertia = 0.4 * d.mass * d.radius * d.radius;
+  d.mu = std::tan(deg2rad(d.friction_angle));
+  d.mu_wall = std::tan(deg2rad(d.wall_friction_angle));
+  d.gamma_n = damping_coefficient(0.5 * d.mass, d.kn, d.restitution);
+  d.gamma_n_wall = damping_coefficient(d.mass, d.kn_wall, d.wall_restitution);
+  d.contact_time = contact_duration(0.5 * d.mass, d.kn, d.gamma_n);
+  d.contact_time_wall = contact_duration(d.mass, d.kn_wall, d.gamma_n_wall);
+  const double tc = std::min(d.contact_time, d.contact_time_wall);
+  d.dt_stable = 0.1 * tc;
+  d.dt_given = has(f, "dem.dt");
+  if (d.dt_given) {
+    d.dt = num(f, "dem.dt");
+    if (d.dt > d.dt_stable)
+      throw err_at("dem.dt", "dem.dt = " + format_number(d.dt) + " is above the stable limit: allowed (0, " +
+                                 format_number(d.dt_stable) + "] (s) = 0.1 t_c, with the shortest contact duration t_c = " +
+                                 format_number(tc) + " s (kn = " + format_number(d.kn) + ", kn_wall = " +
+                                 format_number(d.kn_wall) + " N/m, grain mass " + format_number(d.mass) + " kg)");
+  } else {
+    d.dt = d.dt_fraction * tc;
+  }
+  f["dem.dt"] = Entry{d.dt, "(derived)", 0};
+  d.n_particles = std::llround((1.0 - d.porosity) * c.volume / vp);
+  d.potential_energy = (1.0 - d.porosity) * d.density * d.density_scale * c.gravity * c.volume * c.geometry.h_i / 2.0;
+
+  // wall
+  const std::string kind = std::get<std::string>(f.at("wall.kind").value);
+  c.wall.kind = kind == "none" ? WallKind::none : kind == "removed" ? WallKind::removed : WallKind::expanding_cylinder;
+  c.wall.height_over_hi = num(f, "wall.height_over_hi");
+  c.wall.height = c.wall.height_over_hi * c.geometry.h_i;
+  const double qs_scale = c.geometry.r_i * std::sqrt(c.gravity * c.geometry.h_i) / d.d_p;  // u_r per unit qs number
+  bool hs = has(f, "wall.speed"), hq = has(f, "wall.quasi_static_number");
+  if (c.wall.kind == WallKind::expanding_cylinder) {
+    if (hs == hq)
+      throw err_at(hs ? "wall.quasi_static_number" : "wall.kind",
+                   hs ? "give exactly one of wall.speed and wall.quasi_static_number, not both"
+                      : "missing required key: wall.kind = \"expanding_cylinder\" needs exactly one of wall.speed (m/s, allowed range [0, inf)) and wall.quasi_static_number (allowed range [0, inf))");
+    if (hs) {
+      c.wall.speed = num(f, "wall.speed");
+      c.wall.quasi_static_number = c.wall.speed / qs_scale;
+    } else {
+      c.wall.quasi_static_number = num(f, "wall.quasi_static_number");
+      c.wall.speed = c.wall.quasi_static_number * qs_scale;
+    }
+    if (c.wall.quasi_static_number > 1e-3) {
+      c.warnings.push_back("wall speed u_r = " + format_number(c.wall.speed) +
+                           " m/s gives the quasi-static number u_r d_p/(r_i sqrt(g h_i)) = " +
+                           format_number(c.wall.quasi_static_number) +
+                           ", above the quasi-static limit 1e-3: the collapse will not be quasi-static");
+    }
+  } else {
+    if (hs || hq)
+      c.warnings.push_back("wall.kind = \"" + kind + "\": the wall speed given is ignored");
+    c.wall.speed = 0;
+    c.wall.quasi_static_number = 0;
+  }
+  f["wall.speed"] = Entry{c.wall.speed, "(derived)", 0};
+  f["wall.quasi_static_number"] = Entry{c.wall.quasi_static_number, "(derived)", 0};
+
+  // sph
+  SphParams& p = c.sph;
+  p.dx = num(f, "sph.dx");
+  p.bulk_modulus = num(f, "sph.bulk_modulus");
+  p.poisson = num(f, "sph.poisson");
+  p.density = num(f, "sph.density");
+  p.friction_angle = num(f, "sph.friction_angle");
+  p.dilatancy_angle = num(f, "sph.dilatancy_angle");
+  p.cohesion = num(f, "sph.cohesion");
+  if (p.dilatancy_angle > p.friction_angle)
+    throw err_at("sph.dilatancy_angle", "sph.dilatancy_angle = " + format_number(p.dilatancy_angle) +
+                                            " is out of range: allowed [0, sph.friction_angle = " +
+                                            format_number(p.friction_angle) + "] (deg)");
+  const std::string dpm = std::get<std::string>(f.at("sph.dp_matching").value);
+  p.dp_matching = dpm == "compression_cone" ? DpMatching::compression_cone
+                  : dpm == "extension_cone" ? DpMatching::extension_cone
+                                            : DpMatching::plane_strain;
+  p.kernel = std::get<std::string>(f.at("sph.kernel").value) == "wendland_c2" ? Kernel::wendland_c2 : Kernel::cubic_spline;
+  p.h_over_dx = num(f, "sph.h_over_dx");
+  p.av_alpha = num(f, "sph.av_alpha");
+  p.av_beta = num(f, "sph.av_beta");
+  p.artificial_stress = num(f, "sph.artificial_stress");
+  p.tension_treatment = std::get<bool>(f.at("sph.tension_treatment").value);
+  p.cfl = num(f, "sph.cfl");
+  p.base = std::get<std::string>(f.at("sph.base").value) == "free_slip" ? SlipCondition::free_slip : SlipCondition::no_slip;
+  p.wall_layers = static_cast<int>(std::get<long>(f.at("sph.wall_layers").value));
+  p.wall_slip = std::get<std::string>(f.at("sph.wall_slip").value) == "no_slip" ? SlipCondition::no_slip : SlipCondition::free_slip;
+  if (p.dx > c.geometry.r_i || p.dx > c.geometry.h_i)
+    throw err_at("sph.dx", "sph.dx = " + format_number(p.dx) + " is out of range: allowed (0, min(r_i, h_i) = " +
+                               format_number(std::min(c.geometry.r_i, c.geometry.h_i)) + "] (m)");
+  p.h = p.h_over_dx * p.dx;
+  p.shear_modulus = 3.0 * p.bulk_modulus * (1.0 - 2.0 * p.poisson) / (2.0 * (1.0 + p.poisson));
+  p.youngs_modulus = 3.0 * p.bulk_modulus * (1.0 - 2.0 * p.poisson);
+  p.sound_speed = std::sqrt(p.youngs_modulus / p.density);
+  p.dt = p.cfl * p.h / p.sound_speed;
+  drucker_prager_constants(p.dp_matching, p.friction_angle, p.cohesion, p.alpha_phi, p.k_c);
+  p.particle_mass = p.density * p.dx * p.dx * p.dx;
+  p.n_particles = static_cast<long>(sph_lattice(c.geometry.r_i, c.geometry.h_i, p.dx).size());
+  p.potential_energy = p.density * c.gravity * c.volume * c.geometry.h_i / 2.0;
+
+  return c;
+}
+
+}  // namespace
+
+// What is printed is rebuilt from the typed case, so that it is exactly what
+// the solvers use.
+namespace {
+nlohmann::ordered_json value_json(const Value& v) {
+  struct V {
+    nlohmann::ordered_json operator()(double d) const { return d; }
+    nlohmann::ordered_json operator()(long i) const { return i; }
+    nlohmann::ordered_json operator()(bool b) const { return b; }
+    nlohmann::ordered_json operator()(const std::string& s) const { return s; }
+  };
+  return std::visit(V{}, v);
+}
+
+const char* kind_name(WallKind k) {
+  return k == WallKind::none ? "none" : k == WallKind::removed ? "removed" : "expanding_cylinder";
+}
+
+// Every schema key (but include) with its resolved value, from the typed case.
+std::vector<std::pair<std::string, Value>> resolved_keys(const Case& c) {
+  const DemParams& d = c.dem;
+  const SphParams& p = c.sph;
+  auto slip = [](SlipCondition s) { return std::string(s == SlipCondition::no_slip ? "no_slip" : "free_slip"); };
+  std::map<std::string, Value> m = {
+      {"name", c.name},
+      {"description", c.description},
+      {"gravity", c.gravity},
+      {"geometry.r_i", c.geometry.r_i},
+      {"geometry.aspect_ratio", c.geometry.aspect_ratio},
+      {"geometry.h_i", c.geometry.h_i},
+      {"wall.kind", std::string(kind_name(c.wall.kind))},
+      {"wall.speed", c.wall.speed},
+      {"wall.quasi_static_number", c.wall.quasi_static_number},
+      {"wall.height_over_hi", c.wall.height_over_hi},
+      {"run.end", std::string(c.run.end == EndCondition::time ? "time" : "settled")},
+      {"run.t_max", c.run.t_max},
+      {"run.output_interval", c.run.output_interval},
+      {"run.frame_every", static_cast<long>(c.run.frame_every)},
+      {"run.settle_ke_fraction", c.run.settle_ke_fraction},
+      {"run.settle_min_time", c.run.settle_min_time},
+      {"run.checkpoint_every", static_cast<long>(c.run.checkpoint_every)},
+      {"dem.d_p", d.d_p},
+      {"dem.density", d.density},
+      {"dem.density_scale", d.density_scale},
+      {"dem.poisson", d.poisson},
+      {"dem.friction_angle", d.friction_angle},
+      {"dem.wall_friction_angle", d.wall_friction_angle},
+      {"dem.restitution", d.restitution},
+      {"dem.wall_restitution", d.wall_restitution},
+      {"dem.kn", d.kn},
+      {"dem.ks", d.ks},
+      {"dem.kn_wall", d.kn_wall},
+      {"dem.ks_wall", d.ks_wall},
+      {"dem.rotational_resistance", d.rotational_resistance},
+      {"dem.porosity", d.porosity},
+      {"dem.dt_fraction", d.dt_fraction},
+      {"dem.dt", d.dt},
+      {"dem.seed", d.seed},
+      {"dem.tallies", d.tallies},
+      {"sph.dx", p.dx},
+      {"sph.bulk_modulus", p.bulk_modulus},
+      {"sph.poisson", p.poisson},
+      {"sph.density", p.density},
+      {"sph.friction_angle", p.friction_angle},
+      {"sph.dilatancy_angle", p.dilatancy_angle},
+      {"sph.cohesion", p.cohesion},
+      {"sph.dp_matching", std::string(p.dp_matching == DpMatching::plane_strain       ? "plane_strain"
+                                      : p.dp_matching == DpMatching::compression_cone ? "compression_cone"
+                                                                                      : "extension_cone")},
+      {"sph.kernel", std::string(p.kernel == Kernel::wendland_c2 ? "wendland_c2" : "cubic_spline")},
+      {"sph.h_over_dx", p.h_over_dx},
+      {"sph.av_alpha", p.av_alpha},
+      {"sph.av_beta", p.av_beta},
+      {"sph.artificial_stress", p.artificial_stress},
+      {"sph.tension_treatment", p.tension_treatment},
+      {"sph.cfl", p.cfl},
+      {"sph.base", slip(p.base)},
+      {"sph.wall_layers", static_cast<long>(p.wall_layers)},
+      {"sph.wall_slip", slip(p.wall_slip)},
+  };
+  std::vector<std::pair<std::string, Value>> out;
+  for (const auto& k : schema().keys) {
+    if (k.full == "include") continue;
+    auto it = m.find(k.full);
+    if (it == m.end()) throw std::logic_error("case.cpp: schema key " + k.full + " is not bound to the Case struct");
+    out.emplace_back(k.full, it->second);
+  }
+  if (out.size() != m.size()) throw std::logic_error("case.cpp: Case struct binds a key the schema does not have");
+  return out;
+}
+}  // namespace
+
+std::string Case::resolved_json(int indent) const {
+  nlohmann::ordered_json j;
+  for (const auto& [full, v] : resolved_keys(*this)) {
+    auto dot = full.find('.');
+    if (dot == std::string::npos) j[full] = value_json(v);
+    else j[full.substr(0, dot)][full.substr(dot + 1)] = value_json(v);
+  }
+  nlohmann::ordered_json dv;
+  dv["volume"] = volume;
+  dv["wall"]["height"] = wall.height;
+  dv["dem"] = {{"radius", dem.radius},
+               {"mass", dem.mass},
+               {"inertia", dem.inertia},
+               {"mu", dem.mu},
+               {"mu_wall", dem.mu_wall},
+               {"gamma_n", dem.gamma_n},
+               {"gamma_n_wall", dem.gamma_n_wall},
+               {"contact_time", dem.contact_time},
+               {"contact_time_wall", dem.contact_time_wall},
+               {"dt_stable", dem.dt_stable},
+               {"dt", dem.dt},
+               {"n_particles", dem.n_particles},
+               {"potential_energy", dem.potential_energy},
+               {"steps_to_t_max", static_cast<double>(run.t_max / dem.dt)}};
+  dv["sph"] = {{"h", sph.h},
+               {"shear_modulus", sph.shear_modulus},
+               {"youngs_modulus", sph.youngs_modulus},
+               {"sound_speed", sph.sound_speed},
+               {"dt", sph.dt},
+               {"alpha_phi", sph.alpha_phi},
+               {"k_c", sph.k_c},
+               {"particle_mass", sph.particle_mass},
+               {"n_particles", sph.n_particles},
+               {"potential_energy", sph.potential_energy},
+               {"steps_to_t_max", static_cast<double>(run.t_max / sph.dt)}};
+  j["derived"] = dv;
+  j["warnings"] = warnings;
+  return j.dump(indent);
+}
+
+std::string Case::resolved_toml() const {
+  toml::table root;
+  for (const auto& [full, v] : resolved_keys(*this)) {
+    auto dot = full.find('.');
+    toml::table* t = &root;
+    std::string key = full;
+    if (dot != std::string::npos) {
+      std::string sec = full.substr(0, dot);
+      key = full.substr(dot + 1);
+      if (!root.contains(sec)) root.insert(sec, toml::table{});
+      t = root[sec].as_table();
+    }
+    std::visit([&](const auto& x) {
+      using T = std::decay_t<decltype(x)>;
+      if constexpr (std::is_same_v<T, long>) t->insert(key, static_cast<int64_t>(x));
+      else t->insert(key, x);
+    }, v);
+  }
+  std::ostringstream os;
+  os << root;
+  return os.str();
+}
+
+Case load_case(const std::string& path) {
+  Flat flat;
+  std::vector<std::string> stack;
+  read_file_into(fs::path(path), flat, stack, path, 0);
+  return resolve(std::move(flat), path);
+}
+
+int run_check(const std::string& path) {
+  try {
+    Case c = load_case(path);
+    for (const auto& w : c.warnings) std::cerr << "warning: " << path << ": " << w << "\n";
+    std::cout << c.resolved_json() << std::endl;
+    return 0;
+  } catch (const CaseError& e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    return 2;
+  }
+}
+
+}  // namespace collapse

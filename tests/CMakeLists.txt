@@ -1,0 +1,23 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# C++ tests (GoogleTest) and Python tests (pytest on Debian's /usr/bin/python3),
+# all registered with CTest. Each half keeps its tests in its own folder.
+include(GoogleTest)
+
+add_subdirectory(cpp)
+
+# Python tests: one CTest entry per test file, run with Debian's interpreter.
+file(GLOB PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+foreach(t ${PY_TESTS})
+  get_filename_component(n ${t} NAME_WE)
+  add_test(NAME py.${n}
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t})
+  set_tests_properties(py.${n} PROPERTIES
+    ENVIRONMENT "COLLAPSE_BUILD_DIR=${CMAKE_BINARY_DIR};COLLAPSE_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/scripts;PYTHONDONTWRITEBYTECODE=1"
+    LABELS python)
+endforeach()
+
+foreach(half dem sph)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${half}/CMakeLists.txt)
+    add_subdirectory(${half})
+  endif()
+endforeach()
