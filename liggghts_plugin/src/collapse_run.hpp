@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+//
+// The DEM workflow of one case, driven through LIGGGHTS input scripts
+// (liggghts_plugin/scripts/*.in) whose parameters are LIGGGHTS variables
+// set from the resolved case:
+//   1. packing (pack.in): pour the case's number of spheres into the closed
+//      cylinder r_i, let them settle under gravity, measure porosity, write
+//      a restart file OUT/packing.restart (reused when it exists and its
+//      case fingerprint OUT/packing.key matches).
+//   2. collapse (collapse.in): read the packing, expand the wall at u_r; the
+//      driver advances the run one output interval at a time, writes the
+//      HDF5 series/frames (rank 0 gathers), ends when settled (kinetic
+//      energy < settle_ke_fraction E_pi, no wall contact, t >= settle_min_time)
+//      or at t_max.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace collapse {
+namespace dem {
+
+int run_case(const std::string& case_path, std::string out_dir, std::string scripts_dir,
+             const std::vector<char*>& liggghts_args);
+
+}  // namespace dem
+}  // namespace collapse

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+//
+// liggghts-collapse: LIGGGHTS 3.8 (libliggghts.so) with the project's styles.
+//
+//   liggghts-collapse -case FILE.toml [-out DIR] [-scripts DIR] [stock flags]
+//       packing + collapse of the case (see collapse_run.hpp)
+//   liggghts-collapse --check FILE.toml
+//       prints the resolved case (JSON) and exits
+//   liggghts-collapse [stock flags: -in, -var, -echo, -log, -screen, ...]
+//       exactly the stock `liggghts` executable, plus the project's styles
+#include <mpi.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "collapse_run.hpp"
+#include "common/case.hpp"
+#include "input.h"
+#include "lammps.h"
+#include "register_styles.h"
+
+int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "--check") == 0) {
+    if (argc != 3) {
+      fprintf(stderr, "usage: liggghts-collapse --check CASE.toml\n");
+      return 2;
+    }
+    return collapse::run_check(argv[2]);
+  }
+
+  MPI_Init(&argc, &argv);
+
+  // -case/-out/-scripts are ours; everything else goes to LIGGGHTS.
+  std::string case_path, out_dir, scripts_dir;
+  std::vector<char*> pass;
+  pass.push_back(argv[0]);
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "-case") == 0 && i + 1 < argc) case_path = argv[++i];
+    else if (std::strcmp(argv[i], "-out") == 0 && i + 1 < argc) out_dir = argv[++i];
+    else if (std::strcmp(argv[i], "-scripts") == 0 && i + 1 < argc) scripts_dir = argv[++i];
+    else pass.push_back(argv[i]);
+  }
+
+  int rc = 0;
+  if (!case_path.empty()) {
+    rc = collapse::dem::run_case(case_path, out_dir, scripts_dir, pass);
+  } else {
+    LAMMPS_NS::LAMMPS* lmp = new LAMMPS_NS::LAMMPS(argc, argv, MPI_COMM_WORLD);
+    collapse::register_liggghts_styles(lmp);
+    lmp->input->file();
+    delete lmp;
+  }
+  MPI_Finalize();
+  return rc;
+}

@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+#include "fix_rotational_resistance.h"
+
+#include <mpi.h>
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix.h"
+#include "force.h"
+#include "update.h"
+
+namespace LAMMPS_NS {
+
+FixRotationalResistance::FixRotationalResistance(LAMMPS* lmp, int narg, char** arg)
+    : Fix(lmp, narg, arg) {
+  if (narg != 4) error->all(FLERR, "Illegal fix rotational/resistance command: fix ID group rotational/resistance FACTOR");
+  factor_ = force->numeric(FLERR, arg[3]);
+  if (!(factor_ > 0 && factor_ <= 1)) error->all(FLERR, "fix rotational/resistance: FACTOR must be in (0, 1]");
+  nevery = 1;
+  scalar_flag = 1;
+  extscalar = 1;
+  global_freq = 1;
+  restart_global = 1;
+  time_depend = 1;
+}
+
+int FixRotationalResistance::setmask() { return FixConst::END_OF_STEP; }
+
+void FixRotationalResistance::init() {
+  if (!atom->sphere_flag) error->all(FLERR, "fix rotational/resistance requires atom style sphere");
+}
+
+void FixRotationalResistance::end_of_step() {
+  double** omega = atom->omega;
+  double* radius = atom->radius;
+  double* rmass = atom->rmass;
+  int* mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double f = factor_;
+  const double loss = 0.5 * (1.0 - f * f) * 0.4;
+  double removed = 0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double w2 = omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2];
+    removed += loss * rmass[i] * radius[i] * radius[i] * w2;
+    omega[i][0] *= f;
+    omega[i][1] *= f;
+    omega[i][2] *= f;
+  }
+  removed_local_ += removed;
+}
+
+double FixRotationalResistance::compute_scalar() {
+  double all = 0;
+  MPI_Allreduce(&removed_local_, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return all;
+}
+
+void FixRotationalResistance::write_restart(FILE* fp) {
+  double all = compute_scalar();
+  if (comm->me == 0) {
+    int n = sizeof(double);
+    fwrite(&n, sizeof(int), 1, fp);
+    fwrite(&all, sizeof(double), 1, fp);
+  }
+}
+
+void FixRotationalResistance::restart(char* buf) {
+  // the whole total lives on rank 0 after a restart
+  removed_local_ = (comm->me == 0) ? reinterpret_cast<double*>(buf)[0] : 0.0;
+}
+
+}  // namespace LAMMPS_NS

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+//
+// Expanding cylindrical wall and flat base, with the project's linear
+// spring-dashpot + Coulomb law (contact/linear_spring_dashpot.hpp), tangential
+// history per particle and energy tallies.
+//
+//   fix ID group wall/expanding_cylinder radius R0|v_name [rate UR]
+//       [center CX CY] [zlo Z] [zhi Z] [base Z0]
+//       kn KN kt KT e E mu MU [tdamp R]
+//   fix ID group wall/base_plane z Z0 kn KN kt KT e E mu MU [tdamp R]
+//
+// Cylinder: axis parallel to z through (CX, CY); radius r(t) = R0 + UR t
+// with t the simulated time since the fix was created, or the value of an
+// equal-style variable (its wall speed is then the finite difference of
+// r over the step). Particles are confined to its inside; zlo/zhi limit the
+// wall's extent (default unbounded). `base Z0` adds the plane z = Z0
+// (particles above it) with the same law; wall/base_plane is the base alone.
+// Contacts are found every step by a direct distance test on every particle
+// of the group (no neighbour lists), so the wall may move any distance
+// between re-neighbourings. The radial wall velocity enters the relative
+// contact velocity; m_eff = particle mass (gamma from e with m_eff = m).
+//
+// Global vector (MPI-summed, cumulative where marked):
+//   1 radius  2 total radial force on the cylinder (N, sum of the normal forces)
+//   3 wall work on the particles (cumulative, J)  4 friction dissipated at the
+//   walls (cumulative)  5 damping dissipated at the walls (cumulative)
+//   6 elastic energy stored in the wall contacts  7 cylinder contacts
+//   8 base contacts  9 total normal force on the base
+// Global scalar: the wall work (3).
+#pragma once
+
+#include "contact/linear_spring_dashpot.hpp"
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixWallExpandingCylinder : public Fix {
+ public:
+  FixWallExpandingCylinder(LAMMPS* lmp, int narg, char** arg);
+  ~FixWallExpandingCylinder() override;
+  int setmask() override;
+  void init() override;
+  void setup(int vflag) override;
+  void post_force(int vflag) override;
+  double compute_scalar() override;
+  double compute_vector(int n) override;
+
+  void grow_arrays(int nmax) override;
+  void copy_arrays(int i, int j, int delflag) override;
+  void set_arrays(int i) override;
+  int pack_exchange(int i, double* buf) override;
+  int unpack_exchange(int nlocal, double* buf) override;
+  void write_restart(FILE* fp) override;
+  void restart(char* buf) override;
+
+  double radius() const { return radius_; }
+  // Local (this process) values: work, friction, damping, elastic.
+  void local_tallies(double out[4]) const;
+
+ private:
+  void apply(bool update);
+  double current_radius(double t) const;
+
+  bool cylinder_ = true, base_ = false;
+  double r0_ = 0, rate_ = 0, cx_ = 0, cy_ = 0, zlo_, zhi_, z0_ = 0;
+  char* rvar_ = nullptr;
+  int ivar_ = -1;
+  double t0_ = 0;
+  double radius_ = 0, wall_speed_ = 0, prev_radius_ = 0;
+  bool have_prev_ = false;
+  collapse::contact::LinearSpringDashpot law_;
+
+  double work_ = 0;  // local cumulative
+  collapse::contact::EnergyTally tally_;
+  double fr_cyl_ = 0, fn_base_ = 0, n_cyl_ = 0, n_base_ = 0;  // this step, local
+
+  double** shear_ = nullptr;  // per atom: 0-2 cylinder, 3-5 base
+  double reduced_[9];
+  bigint reduced_step_ = -1;
+};
+
+}  // namespace LAMMPS_NS

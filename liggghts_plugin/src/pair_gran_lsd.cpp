@@ -1,0 +1,268 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+#include "pair_gran_lsd.h"
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <string>
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "input.h"
+#include "lammps.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+namespace LAMMPS_NS {
+
+using collapse::contact::ContactKinematics;
+using collapse::contact::ContactResult;
+
+template <class Tally>
+PairGranLSD<Tally>::PairGranLSD(LAMMPS* lmp) : PairGranLSDBase(lmp) {}
+
+template <class Tally>
+void PairGranLSD<Tally>::settings(int narg, char** arg) {
+  double kn = -1, kt = -1, e = -1, mu = -1, tdamp = 0;
+  int iarg = 0;
+  auto need = [&](int n) {
+    if (iarg + n >= narg) error->all(FLERR, "pair_style gran model lsd: missing value");
+  };
+  while (iarg < narg) {
+    const char* a = arg[iarg];
+    if (strcmp(a, "model") == 0) {
+      need(1);
+      if (strcmp(arg[iarg + 1], "lsd") != 0) error->all(FLERR, "pair_style gran model lsd: wrong model");
+      iarg += 2;
+    } else if (strcmp(a, "kn") == 0) { need(1); kn = force->numeric(FLERR, arg[iarg + 1]); iarg += 2; }
+    else if (strcmp(a, "kt") == 0) { need(1); kt = force->numeric(FLERR, arg[iarg + 1]); iarg += 2; }
+    else if (strcmp(a, "e") == 0) { need(1); e = force->numeric(FLERR, arg[iarg + 1]); iarg += 2; }
+    else if (strcmp(a, "mu") == 0) { need(1); mu = force->numeric(FLERR, arg[iarg + 1]); iarg += 2; }
+    else if (strcmp(a, "tdamp") == 0) { need(1); tdamp = force->numeric(FLERR, arg[iarg + 1]); iarg += 2; }
+    else if (strcmp(a, "tallies") == 0) { need(1); iarg += 2; }  // consumed by the creator
+    else if (strcmp(a, "keep_history") == 0) {
+      need(1);
+      keep_history_ = strcmp(arg[iarg + 1], "on") == 0 || strcmp(arg[iarg + 1], "yes") == 0;
+      iarg += 2;
+    } else {
+      error->all(FLERR, (std::string("pair_style gran model lsd: unknown keyword ") + a).c_str());
+    }
+  }
+  if (kn <= 0 || kt <= 0) error->all(FLERR, "pair_style gran model lsd: kn and kt must be given and > 0");
+  if (!(e > 0 && e <= 1)) error->all(FLERR, "pair_style gran model lsd: e must be given, 0 < e <= 1");
+  if (mu < 0) error->all(FLERR, "pair_style gran model lsd: mu must be given, >= 0");
+  if (tdamp < 0) error->all(FLERR, "pair_style gran model lsd: tdamp must be >= 0");
+  e_ = e;
+  law_.set(kn, kt, e, mu, tdamp);
+  if (history_arg.empty()) {
+    history_offset_ = add_history_value("shearx", "1");
+    add_history_value("sheary", "1");
+    add_history_value("shearz", "1");
+  }
+}
+
+template <class Tally>
+void PairGranLSD<Tally>::init_granular() {
+  if (force->newton_pair) error->all(FLERR, "pair gran model lsd requires newton_pair off");
+}
+
+// The stock hooke/stiffness + tangential history hash: a restart written with
+// this pair reads back as a stock pair (re-issue pair_style after read_restart).
+static const int64_t kStockHookeHistoryHash = 1 | (2 << 6);
+
+template <class Tally>
+void PairGranLSD<Tally>::write_restart_settings(FILE* fp) {
+  int64_t h = kStockHookeHistoryHash;
+  fwrite(&h, sizeof(int64_t), 1, fp);
+}
+
+template <class Tally>
+void PairGranLSD<Tally>::read_restart_settings(FILE* fp, const int, const int) {
+  int64_t h = 0;
+  if (comm->me == 0) {
+    size_t n = fread(&h, sizeof(int64_t), 1, fp);
+    (void)n;
+  }
+}
+
+template <class Tally>
+int64_t PairGranLSD<Tally>::hashcode() {
+  // distinct from every stock variant (those use the low 30 bits)
+  return (int64_t(0x4C5344) << 32) | (Tally::enabled ? 1 : 0);
+}
+
+template <class Tally>
+void PairGranLSD<Tally>::local_tallies(double out[4]) const {
+  out[0] = tally_.friction;
+  out[1] = tally_.damping_normal;
+  out[2] = tally_.damping_tangential;
+  out[3] = tally_.elastic;
+}
+
+template <class Tally>
+void PairGranLSD<Tally>::compute_force(int eflag, int vflag, int addflag) {
+  (void)addflag;
+  if (eflag || vflag) ev_setup(eflag, vflag);
+  else evflag = vflag_fdotr = 0;
+
+  double** x = atom->x;
+  double** v = atom->v;
+  double** f = atom->f;
+  double** omega = atom->omega;
+  double** torque = atom->torque;
+  double* radius = atom->radius;
+  double* rmass = atom->rmass;
+  double* mass = atom->mass;
+  int* type = atom->type;
+  int* mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+
+  const int inum = list->inum;
+  int* ilist = list->ilist;
+  int* numneigh = list->numneigh;
+  int** firstneigh = list->firstneigh;
+  int** first_contact_flag = listgranhistory ? listgranhistory->firstneigh : nullptr;
+  double** first_contact_hist = listgranhistory ? listgranhistory->firstdouble : nullptr;
+  const int dn = dnum();
+  const int freeze_bit = freeze_group_bit();
+  const bool cflag = computeflag();
+  const bool update_history = cflag && shearupdate();
+  const double dtv = update->dt;
+
+  if (Tally::enabled) tally_.reset_elastic();
+
+  double cached_meff = -1, cached_gamma = 0;
+  ContactKinematics k;
+  ContactResult res;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    const double radi = radius[i];
+    int* const cflags = first_contact_flag ? first_contact_flag[i] : nullptr;
+    double* const hist = first_contact_hist ? first_contact_hist[i] : nullptr;
+    int* const jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double delx = xi - x[j][0];
+      const double dely = yi - x[j][1];
+      const double delz = zi - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const double radj = radius[j];
+      const double radsum = radi + radj;
+      double* const shear = hist ? &hist[dn * jj + history_offset_] : nullptr;
+
+      if (rsq >= radsum * radsum) {
+        if (!keep_history_ && cflags && cflags[jj]) {
+          cflags[jj] = 0;
+          shear[0] = shear[1] = shear[2] = 0.0;
+        }
+        continue;
+      }
+      if (cflags) cflags[jj] = 1;
+
+      const double r = std::sqrt(rsq);
+      const double rinv = 1.0 / r;
+      k.en[0] = delx * rinv;
+      k.en[1] = dely * rinv;
+      k.en[2] = delz * rinv;
+      k.deltan = radsum - r;
+      k.vrel[0] = v[i][0] - v[j][0];
+      k.vrel[1] = v[i][1] - v[j][1];
+      k.vrel[2] = v[i][2] - v[j][2];
+      k.omega_i[0] = omega[i][0]; k.omega_i[1] = omega[i][1]; k.omega_i[2] = omega[i][2];
+      k.omega_j[0] = omega[j][0]; k.omega_j[1] = omega[j][1]; k.omega_j[2] = omega[j][2];
+      k.cri = radi - 0.5 * k.deltan;
+      k.crj = radj - 0.5 * k.deltan;
+
+      double mi, mj;
+      if (rmass) { mi = rmass[i]; mj = rmass[j]; }
+      else { mi = mass[type[i]]; mj = mass[type[j]]; }
+      if (fr_pair()) {
+        const double* mr = mr_pair();
+        if (mr[i] > 0.0) mi = mr[i];
+        if (mr[j] > 0.0) mj = mr[j];
+      }
+      double meff = mi * mj / (mi + mj);
+      if (mask[i] & freeze_bit) meff = mj;
+      if (mask[j] & freeze_bit) meff = mi;
+      k.meff = meff;
+      if (meff != cached_meff) {
+        cached_meff = meff;
+        cached_gamma = law_.damping.gamma(meff);
+      }
+
+      const double weight = (j < nlocal) ? 1.0 : 0.5;
+      law_.compute(k, cached_gamma, shear, dtv, update_history, res, tally_, weight);
+
+      if (cflag) {
+        f[i][0] += res.F[0];
+        f[i][1] += res.F[1];
+        f[i][2] += res.F[2];
+        torque[i][0] += res.torque_i[0];
+        torque[i][1] += res.torque_i[1];
+        torque[i][2] += res.torque_i[2];
+        if (newton_pair || j < nlocal) {
+          f[j][0] -= res.F[0];
+          f[j][1] -= res.F[1];
+          f[j][2] -= res.F[2];
+          torque[j][0] += res.torque_j[0];
+          torque[j][1] += res.torque_j[1];
+          torque[j][2] += res.torque_j[2];
+        }
+      }
+      if (evflag)
+        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, res.F[0], res.F[1], res.F[2], delx,
+                     dely, delz);
+    }
+  }
+}
+
+template class PairGranLSD<collapse::contact::EnergyTally>;
+template class PairGranLSD<collapse::contact::NoTally>;
+
+// ---------------------------------------------------------------- dispatch
+
+namespace {
+Force::PairCreator g_stock_gran = nullptr;
+
+bool args_select_lsd(LAMMPS* lmp, bool& tallies) {
+  tallies = true;
+  Input* in = lmp->input;
+  if (!in || !in->arg || in->narg < 1) return false;
+  // Called from Input::pair_style(): arg[0] is the style, the rest its args.
+  if (strcmp(in->arg[0], "gran") != 0) return false;
+  bool lsd = false;
+  for (int i = 1; i + 1 < in->narg; ++i) {
+    if (strcmp(in->arg[i], "model") == 0 && strcmp(in->arg[i + 1], "lsd") == 0) lsd = true;
+    if (strcmp(in->arg[i], "tallies") == 0)
+      tallies = !(strcmp(in->arg[i + 1], "off") == 0 || strcmp(in->arg[i + 1], "no") == 0);
+  }
+  return lsd;
+}
+
+Pair* create_gran(LAMMPS* lmp) {
+  bool tallies = true;
+  if (args_select_lsd(lmp, tallies)) {
+    if (tallies) return new PairGranLSD<collapse::contact::EnergyTally>(lmp);
+    return new PairGranLSD<collapse::contact::NoTally>(lmp);
+  }
+  if (!g_stock_gran) lmp->error->all(FLERR, "stock pair style gran not available");
+  return g_stock_gran(lmp);
+}
+}  // namespace
+
+void install_pair_gran_dispatch(LAMMPS* lmp) {
+  auto& m = *lmp->force->pair_map;
+  auto it = m.find("gran");
+  if (it != m.end() && it->second != &create_gran) g_stock_gran = it->second;
+  m["gran"] = &create_gran;
+}
+
+}  // namespace LAMMPS_NS

@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+#include "register_styles.h"
+
+#include <map>
+#include <string>
+
+#include "fix_energy_budget.h"
+#include "fix_rotational_resistance.h"
+#include "fix_wall_expanding_cylinder.h"
+#include "lammps.h"
+#include "modify.h"
+#include "pair_gran_lsd.h"
+
+namespace {
+
+using LAMMPS_NS::Fix;
+using LAMMPS_NS::LAMMPS;
+using LAMMPS_NS::Modify;
+
+// Modify::fix_map is private. Standard C++ allows naming a private member in
+// the template arguments of an explicit instantiation ([temp.spec]/6 in
+// C++17: "the usual access checking rules do not apply to names used to
+// specify explicit instantiations"); the instantiated friend hands the
+// member pointer out.
+using FixCreatorFn = Fix* (*)(LAMMPS*, int, char**);
+using FixMap = std::map<std::string, FixCreatorFn>;
+
+struct FixMapTag {
+  using type = FixMap* Modify::*;
+  friend type member_pointer(FixMapTag);
+};
+
+template <typename Tag, typename Tag::type M>
+struct PrivateMember {
+  friend typename Tag::type member_pointer(Tag) { return M; }
+};
+
+template struct PrivateMember<FixMapTag, &Modify::fix_map>;
+
+template <class T>
+Fix* fix_creator(LAMMPS* lmp, int narg, char** arg) {
+  return new T(lmp, narg, arg);
+}
+
+}  // namespace
+
+namespace collapse {
+
+void register_liggghts_styles(LAMMPS_NS::LAMMPS* lmp) {
+  LAMMPS_NS::install_pair_gran_dispatch(lmp);
+  FixMap& fixes = *(lmp->modify->*member_pointer(FixMapTag{}));
+  fixes["rotational/resistance"] = &fix_creator<LAMMPS_NS::FixRotationalResistance>;
+  fixes["wall/expanding_cylinder"] = &fix_creator<LAMMPS_NS::FixWallExpandingCylinder>;
+  fixes["wall/base_plane"] = &fix_creator<LAMMPS_NS::FixWallExpandingCylinder>;
+  fixes["energy/budget"] = &fix_creator<LAMMPS_NS::FixEnergyBudget>;
+}
+
+}  // namespace collapse
