@@ -1,0 +1,294 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Deposit and energy metrics on synthetic deposits with closed-form answers.
+
+Bodies: the volume-conserving repose deposits of collapse.metrics
+(geometric_deposit), a cone (a = 2, theta = 30 deg) and a truncated cone
+(a = 0.55, theta = 30 deg), each filled with particles in two ways:
+
+* SPH-like: a cubic lattice of spacing dx, cell centres inside the body,
+  top of a particle = z + dx/2;
+* DEM-like: a randomly rotated, randomly shifted, jittered FCC packing of
+  spheres of diameter d (nearest-neighbour distance 1.1 d, solid fraction
+  0.56, no overlaps), sphere centres inside the body, top = z + d/2.
+
+Expected values: h_f = the body's height at the axis, r_f = the radius where
+the body is one particle size thick (r_f,body - s / tan theta: thickness
+below one particle size is not deposit), dE/E_pi = 1 - z_c / (h_i / 2) of the
+closed form. Particle sizes are 1/100 of h_i (cone) and 1/40 of h_i
+(truncated cone, whose height is smaller); at that resolution the discrete
+answers are within 1 %.
+"""
+
+import math
+import os
+import sys
+
+import numpy as np
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPTS = os.path.join(HERE, "..", "..", "scripts")
+if SCRIPTS not in sys.path:
+    sys.path.insert(0, os.path.abspath(SCRIPTS))
+
+from collapse import metrics as M  # noqa: E402
+
+THETA = 30.0
+TAN = math.tan(math.radians(THETA))
+
+
+# ------------------------------------------------------------ generators
+def lattice_fill(surface, rmax, hmax, dx):
+    """SPH-like: lattice cell centres (i+1/2) dx inside z < surface(rho)."""
+    n = int(math.ceil(rmax / dx)) + 1
+    g = (np.arange(-n, n) + 0.5) * dx
+    X, Y = np.meshgrid(g, g, indexing="ij")
+    X, Y = X.ravel(), Y.ravel()
+    rho = np.hypot(X, Y)
+    keep = rho < rmax
+    X, Y, hs = X[keep], Y[keep], surface(rho[keep])
+    layers = []
+    for z in (np.arange(int(math.ceil(hmax / dx)) + 1) + 0.5) * dx:
+        m = z < hs
+        if not m.any():
+            break
+        layers.append(np.column_stack([X[m], Y[m], np.full(m.sum(), z)]))
+    return np.vstack(layers)
+
+
+def _rotation(rng):
+    q = rng.normal(size=4)
+    w, x, y, z = q / np.linalg.norm(q)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def packing_fill(surface, rmax, hmax, d, rng, nn=1.1, jitter=0.05):
+    """DEM-like: jittered FCC spheres of diameter d, random orientation and
+    shift, centres with 0 <= z <= surface(rho). Jitter <= (nn - 1) d / 2 keeps
+    the spheres apart."""
+    A = nn * d * math.sqrt(2.0)                  # cubic cell edge of the FCC
+    basis = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]]) * A
+    R = _rotation(rng)
+    centre = np.array([0.0, 0.0, 0.5 * hmax])
+    off = rng.uniform(0.0, A, 3)
+    # lattice-index bounds of the box [-rmax, rmax]^2 x [0, hmax]
+    corners = np.array([[sx * rmax, sy * rmax, z] for sx in (-1, 1) for sy in (-1, 1)
+                        for z in (0.0, hmax)]) - centre
+    lat = corners @ R                            # R^T applied to each corner
+    lo = np.floor(lat.min(axis=0) / A).astype(int) - 1
+    hi = np.ceil(lat.max(axis=0) / A).astype(int) + 1
+    I, J = np.meshgrid(np.arange(lo[0], hi[0] + 1), np.arange(lo[1], hi[1] + 1), indexing="ij")
+    I, J = I.ravel(), J.ravel()
+    out = []
+    for k in range(lo[2], hi[2] + 1):
+        cells = np.column_stack([I, J, np.full(I.size, k)]) * A + off
+        P = (cells[:, None, :] + basis[None, :, :]).reshape(-1, 3) @ R.T + centre
+        m = (P[:, 2] >= 0) & (P[:, 2] <= hmax) & (np.abs(P[:, 0]) <= rmax) & (np.abs(P[:, 1]) <= rmax)
+        P = P[m]
+        P = P[P[:, 2] <= surface(np.hypot(P[:, 0], P[:, 1]))]
+        out.append(P)
+    P = np.vstack(out)
+    v = rng.normal(size=P.shape)
+    v /= np.linalg.norm(v, axis=1)[:, None]
+    return P + v * rng.uniform(0.0, jitter * d, (len(P), 1))
+
+
+def column_surface(a):
+    return lambda rho: np.where(rho <= 1.0, a, 0.0)
+
+
+def deposit_surface(a):
+    return lambda rho: M.geometric_surface(rho, a, THETA)
+
+
+CASES = {  # a: particle size (r_i = 1)
+    2.0: 2.0 / 100,
+    0.55: 0.55 / 40,
+}
+
+
+@pytest.fixture(scope="module")
+def deposits():
+    """(kind, a) -> dict(initial, final positions, size)."""
+    rng = np.random.default_rng(20240605)
+    out = {}
+    for a, s in CASES.items():
+        ref = M.geometric_deposit(a, THETA)
+        for kind in ("sph", "dem"):
+            if kind == "sph":
+                fin = lattice_fill(deposit_surface(a), ref["r_f"] + 0.05, ref["h_f"] + s, s)
+                ini = lattice_fill(column_surface(a), 1.05, a + s, s)
+            else:
+                fin = packing_fill(deposit_surface(a), ref["r_f"] + 0.05, ref["h_f"] + s, s, rng)
+                ini = packing_fill(column_surface(a), 1.05, a + s, s, rng)
+            out[kind, a] = {"initial": ini, "final": fin, "size": s, "ref": ref}
+    return out
+
+
+def _profile(P, s):
+    return M.surface_profile(P[:, 0], P[:, 1], P[:, 2] + 0.5 * s, s)
+
+
+# ------------------------------------------------------------ reference lines
+TABLE = [  # physics.md section 4
+    (24, 0.55, 1.552, 0.550, 0.385),
+    (24, 1.0, 1.889, 0.841, 0.580),
+    (24, 2.0, 2.380, 1.060, 0.735),
+    (30, 0.55, 1.438, 0.550, 0.305),
+    (30, 1.0, 1.732, 1.000, 0.500),
+    (30, 2.0, 2.182, 1.260, 0.685),
+]
+
+
+@pytest.mark.parametrize("theta,a,rf,hf,dE", TABLE)
+def test_geometric_model_reproduces_table(theta, a, rf, hf, dE):
+    d = M.geometric_deposit(a, theta)
+    assert round(d["r_f"], 3) == pytest.approx(rf, abs=1e-9)
+    assert round(d["h_f"], 3) == pytest.approx(hf, abs=1e-9)
+    assert round(d["dE_over_Epi"], 3) == pytest.approx(dE, abs=1e-9)
+
+
+@pytest.mark.parametrize("theta", [24.0, 30.0, 35.0])
+@pytest.mark.parametrize("a", [0.3, 0.55, 1.0, 1.2, 2.0, 3.0])
+def test_geometric_model_conserves_volume_and_centroid(theta, a):
+    """Integrate the model's surface numerically: volume pi r_i^2 h_i and the
+    centroid implied by dE/E_pi."""
+    d = M.geometric_deposit(a, theta)
+    r = np.linspace(0.0, d["r_f"], 200001)
+    h = M.geometric_surface(r, a, theta)
+    vol = np.trapz(2 * np.pi * r * h, r)
+    assert vol == pytest.approx(math.pi * a, rel=1e-6)
+    zc = np.trapz(2 * np.pi * r * h * h / 2, r) / vol
+    assert 1 - zc / (a / 2) == pytest.approx(d["dE_over_Epi"], rel=1e-5)
+    expect = "truncated_cone" if a <= math.sqrt(3) * math.tan(math.radians(theta)) else "cone"
+    assert d["shape"] == expect
+
+
+def test_geometric_model_continuous_at_the_cone_limit():
+    theta = 30.0
+    a0 = math.sqrt(3) * math.tan(math.radians(theta))
+    lo, hi = M.geometric_deposit(a0 - 1e-9, theta), M.geometric_deposit(a0 + 1e-9, theta)
+    for k in ("r_f", "h_f", "dE_over_Epi"):
+        assert lo[k] == pytest.approx(hi[k], rel=1e-6)
+    assert lo["r_top"] == pytest.approx(0.0, abs=1e-4)
+
+
+def test_lube_runout():
+    assert M.lube_runout(1.0) == pytest.approx(2.24)
+    assert M.lube_runout(0.55) == pytest.approx(1 + 1.24 * 0.55)
+    assert M.lube_runout(4.0) == pytest.approx(1 + 1.6 * 2.0)
+    assert M.lube_runout(1.7) == pytest.approx(1 + 1.6 * math.sqrt(1.7))
+
+
+# ------------------------------------------------------------ deposits
+@pytest.mark.parametrize("kind", ["sph", "dem"])
+@pytest.mark.parametrize("a", list(CASES))
+def test_deposit_metrics_within_one_percent(deposits, kind, a):
+    dep = deposits[kind, a]
+    s, ref, fin, ini = dep["size"], dep["ref"], dep["final"], dep["initial"]
+    prof = _profile(fin, s)
+    assert prof.centre == pytest.approx(ref["h_f"], rel=0.01)
+    rf_expected = ref["r_f"] - s / TAN        # thickness falls to one particle size
+    assert prof.runout() == pytest.approx(rf_expected, rel=0.01)
+    # not the body's outer edge: the particle-size threshold matters here
+    assert abs(prof.runout() - ref["r_f"]) > 0.5 * s / TAN
+    # same total mass M represented by each set of particles
+    E_pi = M.potential_energy(ini[:, 2], 1.0 / len(ini))
+    E_pf = M.potential_energy(fin[:, 2], 1.0 / len(fin))
+    assert M.energy_loss_fraction(E_pi, E_pf) == pytest.approx(ref["dE_over_Epi"], rel=0.01)
+    # the corner height follows the body's surface at r = r_i
+    corner = float(M.geometric_surface(1.0, a, THETA))
+    assert prof.at(1.0) == pytest.approx(corner, abs=1.5 * s)
+
+
+@pytest.mark.parametrize("kind", ["sph", "dem"])
+def test_initial_column_profile(deposits, kind):
+    dep = deposits[kind, 0.55]
+    s = dep["size"]
+    prof = _profile(dep["initial"], s)
+    assert prof.centre == pytest.approx(0.55, rel=0.01)
+    # a vertical edge is smeared over half a column (s) plus a particle radius
+    assert prof.runout() == pytest.approx(1.0, abs=2.5 * s)
+    inner = prof.r < 0.8
+    assert np.all(np.abs(prof.h[inner] - 0.55) < s)
+
+
+@pytest.mark.parametrize("kind", ["sph", "dem"])
+def test_stray_particles_do_not_move_runout(deposits, kind):
+    dep = deposits[kind, 2.0]
+    s, fin = dep["size"], dep["final"]
+    base = _profile(fin, s).runout()
+    rng = np.random.default_rng(7)
+    n = 40
+    rr = rng.uniform(base + 5 * s, 2 * base, n)
+    ph = rng.uniform(0, 2 * np.pi, n)
+    strays = np.column_stack([rr * np.cos(ph), rr * np.sin(ph), np.full(n, 0.5 * s)])
+    # a small clump of three touching particles as well
+    clump = np.array([[base + 10 * s + i * s, 0.0, 0.5 * s] for i in range(3)])
+    prof = _profile(np.vstack([fin, strays, clump]), s)
+    assert prof.runout() == pytest.approx(base, abs=0.05 * s)
+    # whereas a closed ring of material one particle thick does extend it
+    ring_r = base + 2 * s
+    phi = np.arange(0, 2 * np.pi, 0.4 * s / ring_r)
+    ring = np.concatenate([
+        np.column_stack([(ring_r + dr) * np.cos(phi), (ring_r + dr) * np.sin(phi),
+                         np.full(len(phi), z)])
+        for dr in (-0.5 * s, 0.0, 0.5 * s) for z in (0.5 * s, 1.5 * s)])
+    assert _profile(np.vstack([fin, ring]), s).runout() > base + s
+
+
+def test_perched_particle_does_not_raise_centre(deposits):
+    dep = deposits["sph", 0.55]
+    s, fin = dep["size"], dep["final"]
+    base = _profile(fin, s).centre
+    perched = np.array([[0.0, 0.0, 0.55 + 0.5 * s]])
+    assert _profile(np.vstack([fin, perched]), s).centre == pytest.approx(base, abs=1e-12)
+
+
+def test_empty_deposit_gives_nan():
+    prof = M.surface_profile([], [], [], 0.01)
+    assert math.isnan(prof.runout()) and math.isnan(prof.centre)
+
+
+# ------------------------------------------------------------ time, energy
+def _series(t, ke, pe):
+    return {"time": t, "kinetic_energy": ke, "rotational_energy": np.zeros_like(t),
+            "potential_energy": pe}
+
+
+def test_settling_time_from_kinetic_energy():
+    t = np.linspace(0, 1, 101)
+    ke = np.where((t > 0.1) & (t < 0.62), 1e-2, 1e-7)
+    pe = 1.0 - 0.3 * np.clip(t / 0.6, 0, 1)
+    tf, how = M.settling_time(_series(t, ke, pe), E_pi=1.0, fraction=1e-4)
+    assert how == "kinetic_energy"
+    assert tf == pytest.approx(0.62, abs=0.011)
+
+
+def test_settling_time_attribute_wins_and_fallbacks():
+    t = np.linspace(0, 1, 101)
+    pe = 1.0 - 0.3 * np.clip(t / 0.5, 0, 1)
+    s = _series(t, np.zeros_like(t), pe)
+    assert M.settling_time(s, 1.0, t_f_attr=0.33) == (0.33, "attribute")
+    tf, how = M.settling_time(s, 1.0)          # KE never above the threshold
+    assert how == "potential_energy"
+    assert tf == pytest.approx(0.5 * 0.99, abs=0.011)
+    ke = np.full_like(t, 1.0)                  # still moving at the end
+    assert M.settling_time(_series(t, ke, pe), 1.0) == (1.0, "not_settled")
+
+
+def test_friction_share():
+    s = {"dissipated_friction": np.array([0.0, 1.0, 3.0]),
+         "dissipated_damping": np.array([0.0, 1.0, 0.5]),
+         "dissipated_rotational_resistance": np.array([0.0, 0.0, 0.5])}
+    share = M.friction_share(s)
+    assert math.isnan(share[0])
+    assert share[1:] == pytest.approx([0.5, 0.75])
+
+
+def test_energy_loss_fraction():
+    assert M.energy_loss_fraction(2.0, 0.5) == pytest.approx(0.75)
+    assert math.isnan(M.energy_loss_fraction(0.0, 0.0))
