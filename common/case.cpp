@@ -268,13 +268,13 @@ void check_and_store(const KeySpec& k, const toml::node& n, const std::string& f
 }
 
 void read_file_into(const fs::path& path, Flat& out, std::vector<std::string>& stack, const std::string& from_file,
-                    int from_line) {
+                    int from_line, const std::string& as_written = "") {
   const Schema& s = schema();
   std::string file = path.string();
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
     if (stack.empty()) throw CaseError(file + ": cannot open case file (no such file)");
-    fail(from_file, from_line, "include = \"" + file + "\": file not found");
+    fail(from_file, from_line, "include = \"" + as_written + "\": file not found (looked for " + file + ")");
   }
   std::string canon = fs::weakly_canonical(path, ec).string();
   if (std::find(stack.begin(), stack.end(), canon) != stack.end())
@@ -295,7 +295,7 @@ void read_file_into(const fs::path& path, Flat& out, std::vector<std::string>& s
     auto p = inc->value_exact<std::string>();
     if (!p) fail(file, line_of(*inc), "include = " + node_text(*inc) + " has the wrong type: expected a string (a path)");
     fs::path ip = path.parent_path() / *p;
-    read_file_into(ip, out, stack, file, line_of(*inc));
+    read_file_into(ip, out, stack, file, line_of(*inc), *p);
   }
 
   for (auto&& [kname, node] : root) {
@@ -707,8 +707,13 @@ std::string Case::resolved_json(int indent) const {
 }
 
 std::string Case::resolved_toml() const {
+  // A loadable case: of each pair of alternatives only the one that
+  // determines the other (aspect_ratio, speed) is written, so that the
+  // text reads back to the same case (tested).
   toml::table root;
   for (const auto& [full, v] : resolved_keys(*this)) {
+    if (full == "geometry.h_i" || full == "wall.quasi_static_number") continue;
+    if (full == "wall.speed" && wall.kind != WallKind::expanding_cylinder) continue;
     auto dot = full.find('.');
     toml::table* t = &root;
     std::string key = full;

@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// The C++ case reader: includes, defaults, derived quantities, errors.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "common/case.hpp"
+
+namespace fs = std::filesystem;
+using collapse::CaseError;
+using collapse::load_case;
+
+static const fs::path kSource = COLLAPSE_SOURCE_DIR;
+
+TEST(CaseReader, PaperCaseSharesTheBaseMaterial) {
+  auto c = load_case((kSource / "cases/paper/a2.0.toml").string());
+  EXPECT_EQ(c.name, "paper_a2.0");
+  EXPECT_DOUBLE_EQ(c.geometry.r_i, 5.68e-3);
+  EXPECT_DOUBLE_EQ(c.geometry.h_i, 2.0 * 5.68e-3);
+  EXPECT_DOUBLE_EQ(c.dem.kn, 22000.0);          // from the case
+  EXPECT_DOUBLE_EQ(c.dem.restitution, 0.75);    // from the included base
+  EXPECT_DOUBLE_EQ(c.sph.bulk_modulus, 5.0e6);  // from the included base
+  EXPECT_EQ(c.wall.kind, collapse::WallKind::expanding_cylinder);
+  EXPECT_NEAR(c.wall.quasi_static_number, 5e-4, 1e-18);
+}
+
+TEST(CaseReader, DerivedDemQuantities) {
+  auto c = load_case((kSource / "cases/paper/a0.55.toml").string());
+  const double m = 2650.0 * M_PI * std::pow(3.2e-4, 3) / 6.0;
+  EXPECT_NEAR(c.dem.mass, m, 1e-12 * m);
+  // With the damping of e = 0.75 a contact rebounds at exactly e: check
+  // exp(-gamma t_c / (2 m_eff)) = e.
+  const double meff = 0.5 * m;
+  EXPECT_NEAR(std::exp(-c.dem.gamma_n * c.dem.contact_time / (2.0 * meff)), 0.75, 1e-12);
+  EXPECT_NEAR(std::exp(-c.dem.gamma_n_wall * c.dem.contact_time_wall / (2.0 * m)), 0.75, 1e-12);
+  EXPECT_DOUBLE_EQ(c.dem.dt, 0.02 * std::min(c.dem.contact_time, c.dem.contact_time_wall));
+}
+
+TEST(CaseReader, LatticeCountAndMass) {
+  auto pts = collapse::sph_lattice(1.0, 0.5, 0.1);
+  // 5 layers of the points of a 20x20 grid inside the unit circle
+  long per_layer = 0;
+  for (int j = -10; j < 10; ++j)
+    for (int i = -10; i < 10; ++i) {
+      double x = (i + 0.5) * 0.1, y = (j + 0.5) * 0.1;
+      per_layer += (x * x + y * y < 1.0);
+    }
+  EXPECT_EQ(static_cast<long>(pts.size()), 5 * per_layer);
+  // the lattice volume approaches the cylinder's
+  EXPECT_NEAR(pts.size() * 1e-3, M_PI * 0.5, 0.03 * M_PI * 0.5);
+}
+
+TEST(CaseReader, DruckerPragerPlaneStrain) {
+  double a, k;
+  collapse::drucker_prager_constants(collapse::DpMatching::plane_strain, 30.0, 1000.0, a, k);
+  const double t = std::tan(M_PI / 6);
+  EXPECT_NEAR(a, t / std::sqrt(9 + 12 * t * t), 1e-15);
+  EXPECT_NEAR(k, 3000.0 / std::sqrt(9 + 12 * t * t), 1e-12);
+  double ac, kc;
+  collapse::drucker_prager_constants(collapse::DpMatching::compression_cone, 30.0, 1000.0, ac, kc);
+  EXPECT_GT(ac, a);  // the outer cone is wider than the plane-strain match
+}
+
+TEST(CaseReader, RefusesBadInput) {
+  EXPECT_THROW(load_case((kSource / "tests/data/bad_cases/friction_95.toml").string()), CaseError);
+  EXPECT_THROW(load_case((kSource / "tests/data/bad_cases/no_such_file.toml").string()), CaseError);
+  try {
+    load_case((kSource / "tests/data/bad_cases/dem_dt_above_limit.toml").string());
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("stable limit"), std::string::npos);
+  }
+}
+
+TEST(CaseReader, ResolvedTomlRoundTrips) {
+  auto c = load_case((kSource / "cases/demo/a1.0.toml").string());
+  fs::path tmp = fs::temp_directory_path() / "collapse_roundtrip_test.toml";
+  {
+    std::ofstream o(tmp);
+    o << c.resolved_toml();
+  }
+  auto d = load_case(tmp.string());
+  fs::remove(tmp);
+  EXPECT_EQ(c.resolved_json(), d.resolved_json());
+}

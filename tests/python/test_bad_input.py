@@ -1,0 +1,63 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Bad case files are refused before any work starts, by C++ and Python alike.
+
+Each file in tests/data/bad_cases/ breaks one rule and lists, in lines
+``# expect: TEXT``, what its one error message must contain (the key, the
+value, the allowed range, the line). Both readers must exit non-zero (C++)
+or raise CaseError (Python) with all of them; the solvers given the same
+file to run must refuse it too, without writing any output.
+"""
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from collapse.case import CaseError, load_case
+
+BAD = sorted((Path(__file__).resolve().parents[1] / "data" / "bad_cases").glob("*.toml"))
+
+
+def expectations(path):
+    return [l.split("# expect:", 1)[1].strip() for l in path.read_text().splitlines() if l.startswith("# expect:")]
+
+
+def test_enough_bad_cases():
+    assert len(BAD) >= 12
+    for p in BAD:
+        assert expectations(p), f"{p.name} states no expectation"
+
+
+@pytest.mark.parametrize("path", BAD, ids=lambda p: p.stem)
+def test_python_refuses(path):
+    with pytest.raises(CaseError) as e:
+        load_case(path)
+    msg = str(e.value)
+    assert "\n" not in msg.strip(), "one message, one line"
+    for x in expectations(path):
+        assert x in msg, f"{x!r} not in {msg!r}"
+
+
+@pytest.mark.parametrize("path", BAD, ids=lambda p: p.stem)
+def test_cpp_refuses(path, bin_dir):
+    r = subprocess.run([str(bin_dir / "collapse-case"), "--check", str(path)], capture_output=True, text=True, timeout=30)
+    assert r.returncode != 0
+    assert r.stdout == ""
+    msg = r.stderr.strip()
+    assert msg.startswith("error: ") and msg.count("\n") == 0, msg
+    for x in expectations(path):
+        assert x in msg, f"{x!r} not in {msg!r}"
+
+
+@pytest.mark.parametrize("solver", ["sph", "liggghts-collapse"])
+@pytest.mark.parametrize("path", BAD[:6], ids=lambda p: p.stem)
+def test_solvers_refuse_before_work(path, solver, bin_dir, tmp_path):
+    exe = bin_dir / solver
+    if not exe.exists():
+        pytest.skip(f"{solver} not built")
+    args = [str(exe), str(path), "-o", str(tmp_path / "out.h5")] if solver == "sph" else \
+           [str(exe), "-case", str(path), "-out", str(tmp_path / "out")]
+    r = subprocess.run(args, capture_output=True, text=True, timeout=60, cwd=tmp_path)
+    assert r.returncode != 0
+    for x in expectations(path):
+        assert x in r.stderr, f"{x!r} not in {r.stderr!r}"
+    assert not list(tmp_path.rglob("*.h5")), "a refused case must not write output"
