@@ -1,0 +1,116 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Helpers for the DEM tests: run liggghts-collapse on a generated input
+script in a scratch directory and read back its thermo output."""
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+DRIVER = os.path.abspath(os.environ.get("LIGGGHTS_COLLAPSE") or os.path.join(
+    os.environ.get("COLLAPSE_BUILD_DIR", "build"), "bin", "liggghts-collapse"))
+
+HEADER = """atom_style sphere
+atom_modify map array
+boundary {boundary}
+newton off
+communicate single vel yes
+units si
+"""
+
+
+def sphere_mass(d, rho):
+    return rho * math.pi / 6.0 * d ** 3
+
+
+def gamma_n(meff, kn, e):
+    le = math.log(e)
+    return 2.0 * math.sqrt(meff * kn) * (-le) / math.sqrt(math.pi ** 2 + le ** 2)
+
+
+def contact_time(meff, kn, g):
+    return math.pi / math.sqrt(kn / meff - (g / (2 * meff)) ** 2)
+
+
+def write_data(path, box, atoms, vel=None):
+    """atoms: rows (diameter, density, x, y, z); vel: rows (vx vy vz wx wy wz)."""
+    with open(path, "w") as f:
+        f.write("LIGGGHTS data file\n\n%d atoms\n1 atom types\n\n" % len(atoms))
+        f.write("%r %r xlo xhi\n%r %r ylo yhi\n%r %r zlo zhi\n\nAtoms\n\n" % tuple(box))
+        for i, a in enumerate(atoms):
+            f.write("%d 1 %r %r %r %r %r\n" % ((i + 1,) + tuple(a)))
+        if vel is not None:
+            f.write("\nVelocities\n\n")
+            for i, v in enumerate(vel):
+                f.write("%d %r %r %r %r %r %r\n" % ((i + 1,) + tuple(v)))
+
+
+def run(script, workdir=None, nproc=1, extra_args=(), timeout=600):
+    """Runs the script; returns (workdir, thermo dict of numpy arrays)."""
+    workdir = workdir or tempfile.mkdtemp(prefix="demtest_")
+    path = os.path.join(workdir, "in.test")
+    with open(path, "w") as f:
+        f.write(script)
+    cmd = [DRIVER, "-in", "in.test", "-echo", "none", "-log", "log.test", "-screen", "none"]
+    cmd += list(extra_args)
+    env = dict(os.environ)
+    if nproc > 1:
+        env["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
+        env["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
+        cmd = ["mpirun", "--oversubscribe", "-np", str(nproc)] + cmd
+    p = subprocess.run(cmd, cwd=workdir, env=env, capture_output=True, text=True, timeout=timeout)
+    log = open(os.path.join(workdir, "log.test")).read() if os.path.exists(
+        os.path.join(workdir, "log.test")) else ""
+    if p.returncode != 0 or "ERROR" in log:
+        sys.stderr.write(p.stdout[-3000:] + p.stderr[-3000:] + log[-3000:])
+        raise RuntimeError("liggghts-collapse failed (rc %d) in %s" % (p.returncode, workdir))
+    return workdir, parse_thermo(log)
+
+
+def parse_thermo(text):
+    cols, data = None, []
+    lines = text.splitlines()
+    i = 0
+    out = {}
+    while i < len(lines):
+        tok = lines[i].split()
+        if tok and tok[0] == "Step":
+            cols = tok
+            i += 1
+            while i < len(lines) and not lines[i].startswith("Loop time"):
+                t = lines[i].split()
+                if len(t) == len(cols):
+                    try:
+                        data.append([float(v) for v in t])
+                    except ValueError:
+                        pass
+                i += 1
+        i += 1
+    if cols is None:
+        return out
+    arr = np.array(data)
+    for k, c in enumerate(cols):
+        col = arr[:, k] if len(arr) else np.array([])
+        out[c] = col
+        # LIGGGHTS prints v_x as x and f_ID[n] as ID[n]: accept both spellings
+        for pre in ("v_", "f_", "c_"):
+            out.setdefault(pre + c, col)
+    return out
+
+
+def check(name, value, expected, rel, failures):
+    err = abs(value - expected) / abs(expected) if expected != 0 else abs(value)
+    ok = err <= rel
+    print("%-48s measured %.10g expected %.10g rel.err %.3e (tol %.1e) %s"
+          % (name, value, expected, err, rel, "ok" if ok else "FAIL"))
+    if not ok:
+        failures.append(name)
+
+
+def finish(failures):
+    if failures:
+        print("FAILED:", ", ".join(failures))
+        sys.exit(1)
+    print("all checks passed")
