@@ -25,7 +25,7 @@ import tomllib
 from pathlib import Path
 
 __all__ = ["CaseError", "load_case", "load_schema", "sph_lattice_count",
-           "drucker_prager_constants", "SCHEMA_PATH"]
+           "drucker_prager_constants", "schema_markdown", "SCHEMA_PATH"]
 
 SCHEMA_PATH = Path(__file__).resolve().parents[2] / "common" / "case_schema.toml"
 
@@ -486,6 +486,24 @@ def main(argv=None) -> int:
         print(f"warning: {args.check}: {w}", file=sys.stderr)
     print(json.dumps(c, indent=2))
     return 0
+
+
+
+def schema_markdown() -> str:
+    """The key reference table of docs/case_format.md, generated from the schema."""
+    specs, _ = load_schema()
+    rows = ["| key | type | default | allowed | unit | meaning |", "|---|---|---|---|---|---|"]
+    for full, s in specs.items():
+        if s.required:
+            default = "**required**"
+        elif s.has_default:
+            default = f"`{_fmt_value(s.default)}`"
+        else:
+            default = "—"
+        allowed = ", ".join(f"`{c}`" for c in s.choices) if s.choices else (s.range.text if s.range else "")
+        doc = s.doc.replace("|", "\\|")
+        rows.append(f"| `{full}` | {s.type} | {default} | {allowed} | {s.unit} | {doc} |")
+    return "\n".join(rows) + "\n"
 
 
 if __name__ == "__main__":
