@@ -114,3 +114,10 @@ def finish(failures):
         print("FAILED:", ", ".join(failures))
         sys.exit(1)
     print("all checks passed")
+
+
+def check_le(name, value, tol, failures):
+    ok = value <= tol
+    print("%-56s %.3e <= %.1e %s" % (name, value, tol, "ok" if ok else "FAIL"))
+    if not ok:
+        failures.append(name)

@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# DEM tests (label `dem`): GoogleTest on the header-only contact law, and
+# LIGGGHTS input scripts run by liggghts-collapse with Python checkers
+# (Debian's /usr/bin/python3 with numpy/h5py).
+
+add_executable(test_dem_contact_law test_contact_law.cpp)
+target_link_libraries(test_dem_contact_law PRIVATE GTest::gtest_main)
+target_include_directories(test_dem_contact_law PRIVATE ${PROJECT_SOURCE_DIR}/liggghts_plugin)
+gtest_discover_tests(test_dem_contact_law TEST_PREFIX dem.law. PROPERTIES LABELS dem)
+
+if(TARGET liggghts-collapse)
+  file(GLOB DEM_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+  foreach(t ${DEM_PY_TESTS})
+    get_filename_component(n ${t} NAME_WE)
+    string(REGEX REPLACE "^test_" "" n ${n})
+    add_test(NAME dem.${n} COMMAND ${Python3_EXECUTABLE} ${t}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(dem.${n} PROPERTIES LABELS dem TIMEOUT 300
+      ENVIRONMENT "LIGGGHTS_COLLAPSE=$<TARGET_FILE:liggghts-collapse>;COLLAPSE_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
+endif()
