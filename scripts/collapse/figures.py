@@ -1,0 +1,468 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Figures 3-8 of the seed paper and summary.md for one case set.
+
+make_all(results_dir, cases) reads whatever solver outputs exist under
+results_dir (paths from output_path), computes the metrics of
+collapse.metrics, and writes fig3.png ... fig8.png, fig5-8 .csv and
+summary.md. A missing or unreadable output is reported as n/a; it never stops
+the figures.
+"""
+
+import csv
+import datetime as _dt
+import math
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import EllipseCollection  # noqa: E402
+
+from collapse import metrics as M  # noqa: E402
+from collapse.output import RunFile  # noqa: E402
+
+SOLVERS = ("sph", "dem")
+LABEL = {"sph": "SPH", "dem": "DEM"}
+COLOR = {"sph": "tab:red", "dem": "0.45"}
+
+# Where each solver's output lives, relative to the results directory of the
+# set ({case} is the case file's stem, e.g. a2.0). The one place to change it.
+OUTPUT_PATTERN = {
+    "sph": "sph_{case}.h5",
+    "dem": "dem_{case}/dem.h5",
+}
+# Repose angles of the geometric reference: the DEM grain friction angle and
+# the SPH friction angle of the seed's materials (physics.md section 1).
+REFERENCE_THETAS = (24.0, 30.0)
+SLAB_SIZES = 1.0          # side views show |y| < SLAB_SIZES * particle size
+SLIGHTLY = 0.25           # "slightly larger": by less than this fraction
+A_SMALL, A_LARGE = 0.55, 2.0
+
+
+def output_path(results_dir, solver, case):
+    return os.path.join(results_dir, OUTPUT_PATTERN[solver].format(case=case))
+
+
+# ---------------------------------------------------------------- helpers
+def _finite(*v):
+    return all(isinstance(x, (int, float, np.floating)) and math.isfinite(x) for x in v)
+
+
+def _fmt(v, digits=4):
+    if v is None or not _finite(v):
+        return "n/a"
+    return f"{v:.{digits}g}"
+
+
+def _rel(dem, sph):
+    if not _finite(dem, sph) or sph == 0:
+        return math.nan
+    return (dem - sph) / abs(sph)
+
+
+def _hms(sec):
+    if not _finite(sec):
+        return "n/a"
+    sec = int(round(sec))
+    return f"{sec // 3600}:{sec // 60 % 60:02d}:{sec % 60:02d}"
+
+
+def _write_csv(path, header, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        for row in rows:
+            w.writerow(["" if (isinstance(v, float) and not math.isfinite(v)) else
+                        (f"{v:.8g}" if isinstance(v, float) else v) for v in row])
+
+
+def _interp_finite(x, xs, ys):
+    xs, ys = np.asarray(xs, float), np.asarray(ys, float)
+    ok = np.isfinite(xs) & np.isfinite(ys)
+    if ok.sum() == 0:
+        return math.nan
+    xs, ys = xs[ok], ys[ok]
+    o = np.argsort(xs)
+    if x < xs[o][0] or x > xs[o][-1] * (1 + 1e-9):
+        return math.nan
+    return float(np.interp(x, xs[o], ys[o]))
+
+
+def load_metrics(results_dir, cases):
+    """{(solver, case): metrics dict or None}, and {(solver, case): reason}."""
+    out, why = {}, {}
+    for case, _a, _path in cases:
+        for solver in SOLVERS:
+            p = output_path(results_dir, solver, case)
+            if not os.path.exists(p):
+                out[solver, case], why[solver, case] = None, "no output"
+                continue
+            try:
+                m = M.run_metrics(p)
+                if m["solver"] != solver:
+                    raise ValueError(f"file says solver {m['solver']!r}")
+                out[solver, case] = m
+            except Exception as e:  # a broken file must not stop the figures
+                out[solver, case], why[solver, case] = None, f"unreadable: {e}"
+    return out, why
+
+
+def _case_for(cases, a):
+    for case, ca, _p in cases:
+        if ca is not None and abs(ca - a) < 1e-6:
+            return case
+    return None
+
+
+# ---------------------------------------------------------------- figures
+def _side_view(ax, path, solver, which, title):
+    """Particles with |y| < slab of one frame, to scale, in units of r_i."""
+    with RunFile(path) as rf:
+        geo = M.case_geometry(rf.case, solver)
+        if not rf.frames:
+            ax.text(0.5, 0.5, "no frames", ha="center", transform=ax.transAxes)
+            return None
+        fr = rf.frame(which)
+        info = rf.frames[which]
+    s, r_i = geo["size"], geo["r_i"]
+    pos = np.asarray(fr["position"], float)[M.granular_mask(fr)]
+    if solver == "dem" and "radius" in fr:
+        diam = 2 * np.asarray(fr["radius"], float).reshape(-1)[M.granular_mask(fr)]
+    else:
+        diam = np.full(len(pos), s)
+    sel = np.abs(pos[:, 1]) < SLAB_SIZES * s
+    xy = np.column_stack([pos[sel, 0], pos[sel, 2]]) / r_i
+    d = diam[sel] / r_i
+    ax.add_collection(EllipseCollection(d, d, np.zeros(len(d)), units="xy", offsets=xy,
+                                        transOffset=ax.transData, facecolors=COLOR[solver],
+                                        edgecolors="k", linewidths=0.2))
+    ax.set_aspect("equal")
+    ax.set_title(title, fontsize=9)
+    return info.time
+
+
+def fig_side(results_dir, case, a, fname, loaded):
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True, sharey=True, squeeze=False)
+    xmax, zmax = 1.5, 0.5
+    for j, solver in enumerate(SOLVERS):
+        m = loaded.get((solver, case)) if case else None
+        for i, (which, lab) in enumerate(((0, "initial"), (-1, "final"))):
+            ax = axes[i][j]
+            if m is None:
+                ax.text(0.5, 0.5, f"{LABEL[solver]}: n/a", ha="center", va="center",
+                        transform=ax.transAxes)
+                continue
+            t = _side_view(ax, m["path"], solver, which, "")
+            tn = t / m["t_f"] if _finite(t, m["t_f"]) and m["t_f"] > 0 else math.nan
+            ax.set_title(f"{LABEL[solver]} {lab}, t_n = {_fmt(tn, 3)}", fontsize=9)
+            if _finite(m["rf_over_ri"]):
+                xmax = max(xmax, 1.15 * m["rf_over_ri"])
+            zmax = max(zmax, 1.1 * m["h_i"] / m["r_i"])
+            if which == -1 and m.get("profile_final") is not None:
+                p = m["profile_final"]
+                rr = np.concatenate([-p.r[::-1], p.r]) / m["r_i"]
+                hh = np.concatenate([p.h[::-1], p.h]) / m["r_i"]
+                ax.plot(rr, hh, "k-", lw=0.8, label="surface h(r)")
+    for ax in axes.ravel():
+        ax.set_xlim(-xmax, xmax)
+        ax.set_ylim(0, zmax)
+    for ax in axes[-1]:
+        ax.set_xlabel("x / r_i  (slice |y| < one particle size)")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("z / r_i")
+    fig.suptitle(f"Initial column and final deposit, a = {a}")
+    fig.tight_layout()
+    fig.savefig(os.path.join(results_dir, fname), dpi=130)
+    plt.close(fig)
+
+
+def fig5(results_dir, cases, loaded):
+    rows = []
+    for case, a, _p in cases:
+        for solver in SOLVERS:
+            m = loaded.get((solver, case))
+            if m is not None:
+                rows.append((solver, a, m["hf_over_hi"], m["hf_over_ri"], m["rf_over_ri"]))
+    avals = sorted({a for _c, a, _p in cases if a is not None})
+    for th in REFERENCE_THETAS:
+        for a in avals:
+            d = M.geometric_deposit(a, th)
+            rows.append((f"geometric_theta{th:g}", a, d["hf_over_hi"], d["h_f"], d["r_f"]))
+    for a in avals:
+        rows.append(("lube2004", a, math.nan, math.nan, float(M.lube_runout(a))))
+    _write_csv(os.path.join(results_dir, "fig5.csv"),
+               ["solver", "a", "hf_over_hi", "hf_over_ri", "rf_over_ri"], rows)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    ag = np.linspace(0.3, 2.3, 201)
+    for th, ls in zip(REFERENCE_THETAS, (":", "--")):
+        g = [M.geometric_deposit(a, th) for a in ag]
+        ax1.plot(ag, [d["hf_over_hi"] for d in g], "k" + ls, lw=1, label=f"geometric, {th:g} deg")
+        ax2.plot(ag, [d["r_f"] for d in g], "k" + ls, lw=1, label=f"geometric, {th:g} deg")
+    ax2.plot(ag, M.lube_runout(ag), "b-", lw=1, label="Lube et al. 2004 (dynamic)")
+    for solver, mk in zip(SOLVERS, ("o", "s")):
+        pts = [(r[1], r[2], r[4]) for r in rows if r[0] == solver]
+        if pts:
+            a_, h_, rf_ = zip(*pts)
+            ax1.plot(a_, h_, mk, color=COLOR[solver], ms=7, label=LABEL[solver])
+            ax2.plot(a_, rf_, mk, color=COLOR[solver], ms=7, label=LABEL[solver])
+    ax1.set(xlabel="a = h_i / r_i", ylabel="h_f / h_i", title="(a) final height")
+    ax2.set(xlabel="a = h_i / r_i", ylabel="r_f / r_i", title="(b) runout")
+    ax1.legend(fontsize=8)
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(results_dir, "fig5.png"), dpi=130)
+    plt.close(fig)
+    return rows
+
+
+def fig6(results_dir, cases, loaded):
+    case = _case_for(cases, A_LARGE)
+    rows = []
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for solver in SOLVERS:
+        m = loaded.get((solver, case)) if case else None
+        if m is None or "history" not in m:
+            continue
+        h = m["history"]
+        ok = np.isfinite(h["t_n"]) & np.isfinite(h["h_center_over_hi"]) & \
+            np.isfinite(h["h_corner_over_hi"])
+        for tn, hc, hk in zip(h["t_n"][ok], h["h_center_over_hi"][ok], h["h_corner_over_hi"][ok]):
+            rows.append((solver, float(tn), float(hc), float(hk)))
+        ax.plot(h["t_n"][ok], h["h_center_over_hi"][ok], "-o", ms=3, color=COLOR[solver],
+                label=f"{LABEL[solver]} centre")
+        ax.plot(h["t_n"][ok], h["h_corner_over_hi"][ok], "--^", ms=3, color=COLOR[solver],
+                label=f"{LABEL[solver]} corner (r = r_i)")
+    _write_csv(os.path.join(results_dir, "fig6.csv"),
+               ["solver", "t_n", "h_center_over_hi", "h_corner_over_hi"], rows)
+    if not rows:
+        ax.text(0.5, 0.5, "n/a", ha="center", transform=ax.transAxes)
+    else:
+        ax.legend(fontsize=8)
+    ax.set(xlabel="t_n = t / t_f", ylabel="h / h_i", title=f"Height evolution, a = {A_LARGE}")
+    fig.tight_layout()
+    fig.savefig(os.path.join(results_dir, "fig6.png"), dpi=130)
+    plt.close(fig)
+    return rows
+
+
+def fig7(results_dir, cases, loaded):
+    rows = []
+    for case, a, _p in cases:
+        for solver in SOLVERS:
+            m = loaded.get((solver, case))
+            if m is not None and _finite(m["dE_over_Epi"]):
+                rows.append((solver, a, m["dE_over_Epi"]))
+    avals = sorted({a for _c, a, _p in cases if a is not None})
+    for th in REFERENCE_THETAS:
+        for a in avals:
+            rows.append((f"geometric_theta{th:g}", a, M.geometric_deposit(a, th)["dE_over_Epi"]))
+    _write_csv(os.path.join(results_dir, "fig7.csv"), ["solver", "a", "dE_over_Epi"], rows)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ag = np.linspace(0.3, 2.3, 201)
+    for th, ls in zip(REFERENCE_THETAS, (":", "--")):
+        ax.plot(ag, [M.geometric_deposit(a, th)["dE_over_Epi"] for a in ag], "k" + ls, lw=1,
+                label=f"geometric, {th:g} deg")
+    for solver, mk in zip(SOLVERS, ("o", "s")):
+        pts = [(r[1], r[2]) for r in rows if r[0] == solver]
+        if pts:
+            a_, e_ = zip(*pts)
+            ax.plot(a_, e_, mk, color=COLOR[solver], ms=7, label=LABEL[solver])
+    ax.set(xlabel="a = h_i / r_i", ylabel="dE / E_pi", title="Normalised energy dissipation")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(results_dir, "fig7.png"), dpi=130)
+    plt.close(fig)
+    return rows
+
+
+def fig8(results_dir, cases, loaded):
+    rows = []
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for case, a, _p in cases:
+        m = loaded.get(("dem", case))
+        if m is None or "share" not in m:
+            continue
+        sh = m["share"]
+        ok = np.isfinite(sh["t_n"]) & np.isfinite(sh["Ef_over_Ed"])
+        for tn, v in zip(sh["t_n"][ok], sh["Ef_over_Ed"][ok]):
+            rows.append((a, float(tn), float(v)))
+        if ok.any():
+            ax.plot(sh["t_n"][ok], sh["Ef_over_Ed"][ok], "-", label=f"a = {a}")
+    _write_csv(os.path.join(results_dir, "fig8.csv"), ["a", "t_n", "Ef_over_Ed"], rows)
+    if rows:
+        ax.legend(fontsize=8)
+    else:
+        ax.text(0.5, 0.5, "n/a (no DEM dissipation tallies)", ha="center", transform=ax.transAxes)
+    ax.set(xlabel="t_n = t / t_f", ylabel="E_f / E_d", title="DEM friction share of dissipation")
+    fig.tight_layout()
+    fig.savefig(os.path.join(results_dir, "fig8.png"), dpi=130)
+    plt.close(fig)
+    return rows
+
+
+# ---------------------------------------------------------------- findings
+def _verdict(flags):
+    flags = [f for f in flags if f is not None]
+    if not flags:
+        return "n/a"
+    return "holds" if all(flags) else "fails"
+
+
+def findings(cases, loaded):
+    """[(statement, verdict, evidence)] for the seed's qualitative findings."""
+    out = []
+    # 1 deposit keeps its height at a = 0.55
+    case = _case_for(cases, A_SMALL)
+    flags, ev = [], []
+    for solver in SOLVERS:
+        m = loaded.get((solver, case)) if case else None
+        if m is None or not _finite(m["hf_over_hi"]):
+            continue
+        tol = max(0.03, m["size"] / m["h_i"])
+        flags.append(m["hf_over_hi"] >= 1 - tol)
+        ev.append(f"{LABEL[solver]} h_f/h_i = {m['hf_over_hi']:.3f} (holds if >= {1 - tol:.3f})")
+    out.append((f"The deposit keeps its height at a = {A_SMALL}", _verdict(flags),
+                "; ".join(ev) or "no output"))
+    # 2 a cone with a tip at a = 2.0
+    case = _case_for(cases, A_LARGE)
+    flags, ev = [], []
+    for solver in SOLVERS:
+        m = loaded.get((solver, case)) if case else None
+        p = m.get("profile_final") if m else None
+        if p is None or not _finite(m["h_f"], m["r_f"]) or m["h_f"] <= 0:
+            continue
+        ratio = p.at(0.2 * m["r_f"]) / m["h_f"]
+        flags.append(ratio < 0.9)
+        ev.append(f"{LABEL[solver]} h(0.2 r_f)/h_f = {ratio:.3f} (a cone has 0.8, holds if < 0.9)")
+    out.append((f"The deposit at a = {A_LARGE} is a cone with a tip", _verdict(flags),
+                "; ".join(ev) or "no output"))
+    # 3 DEM runout slightly larger than SPH
+    flags, ev = [], []
+    for case, a, _p in cases:
+        d, s = loaded.get(("dem", case)), loaded.get(("sph", case))
+        if d is None or s is None or not _finite(d["rf_over_ri"], s["rf_over_ri"]):
+            continue
+        rel = _rel(d["rf_over_ri"], s["rf_over_ri"])
+        flags.append(0 < rel < SLIGHTLY)
+        ev.append(f"a = {a}: DEM {d['rf_over_ri']:.3f}, SPH {s['rf_over_ri']:.3f} r_i "
+                  f"({100 * rel:+.1f} %)")
+    out.append((f"DEM runout is slightly larger than SPH (by 0 to {100 * SLIGHTLY:g} %)",
+                _verdict(flags), "; ".join(ev) or "no pair of outputs"))
+    # 4 dE/E_pi grows with a
+    flags, ev = [], []
+    for solver in SOLVERS:
+        pts = sorted((a, loaded[solver, c]["dE_over_Epi"]) for c, a, _p in cases
+                     if loaded.get((solver, c)) is not None
+                     and _finite(loaded[solver, c]["dE_over_Epi"]))
+        if len(pts) < 2:
+            continue
+        vals = [v for _a, v in pts]
+        flags.append(all(v1 > v0 for v0, v1 in zip(vals, vals[1:])))
+        ev.append(f"{LABEL[solver]}: " + ", ".join(f"{a}: {v:.3f}" for a, v in pts))
+    out.append(("dE/E_pi grows with a", _verdict(flags), "; ".join(ev) or "fewer than two outputs"))
+    # 5 E_f/E_d grows with time, largest at a = 0.55
+    flags, ev, final = [], [], {}
+    for case, a, _p in cases:
+        m = loaded.get(("dem", case))
+        if m is None or "share" not in m:
+            continue
+        sh = m["share"]
+        v = [_interp_finite(tn, sh["t_n"], sh["Ef_over_Ed"]) for tn in (0.25, 0.5, 1.0)]
+        if not all(_finite(x) for x in v):
+            continue
+        final[a] = v[-1]
+        flags.append(v[0] <= v[1] + 0.01 and v[1] <= v[2] + 0.01 and v[2] > v[0])
+        ev.append(f"a = {a}: " + ", ".join(f"{x:.3f}" for x in v))
+    out.append(("DEM E_f/E_d grows with time (values at t_n = 0.25, 0.5, 1)", _verdict(flags),
+                "; ".join(ev) or "no DEM dissipation tallies"))
+    if len(final) >= 2 and A_SMALL in final:
+        ok = all(final[A_SMALL] >= v for v in final.values())
+        verdict = "holds" if ok else "fails"
+    else:
+        verdict = "n/a"
+    out.append((f"DEM E_f/E_d at t_n = 1 is largest at a = {A_SMALL}", verdict,
+                ", ".join(f"a = {a}: {v:.3f}" for a, v in sorted(final.items())) or "n/a"))
+    return out
+
+
+# ---------------------------------------------------------------- summary
+METRIC_ROWS = (
+    ("h_f / h_i", "hf_over_hi", "hf_over_hi"),
+    ("h_f / r_i", "hf_over_ri", "h_f"),
+    ("h_corner / h_i (r = r_i)", "hcorner_over_hi", None),
+    ("r_f / r_i", "rf_over_ri", "r_f"),
+    ("dE / E_pi", "dE_over_Epi", "dE_over_Epi"),
+    ("E_pi (J)", "E_pi", None),
+    ("E_pf (J)", "E_pf", None),
+    ("t_f (s)", "t_f", None),
+)
+
+
+def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None):
+    L = [f"# Collapse comparison: {set_name}", "",
+         f"Generated {_dt.datetime.now(_dt.timezone.utc):%Y-%m-%d %H:%M UTC} from the outputs in "
+         f"`{results_dir}`. Metric definitions: docs/metrics.md. Relative difference = "
+         "(DEM - SPH) / |SPH|. Reference: the geometric repose model (truncated cone / cone "
+         "at the angle given) and Lube et al. 2004 (dynamic collapse runout).", "",
+         "## Runs", "",
+         "| solver | case | a | status | particles | steps | wall clock | t_f from | file |",
+         "|---|---|---|---|---|---|---|---|---|"]
+    for case, a, _p in cases:
+        for solver in SOLVERS:
+            m = loaded.get((solver, case))
+            if m is None:
+                reason = why.get((solver, case), "n/a")
+                extra = (runs_info or {}).get((solver, case), "")
+                L.append(f"| {LABEL[solver]} | {case} | {a} | n/a ({reason}{'; ' + extra if extra else ''})"
+                         " | | | | | |")
+                continue
+            L.append(f"| {LABEL[solver]} | {case} | {a} | {m['status']} | {_fmt(m['particles'], 8)} | "
+                     f"{_fmt(m['steps'], 10)} | {_hms(m['wall_clock_seconds'])} | {m['t_f_method']} | "
+                     f"`{os.path.relpath(m['path'], results_dir)}` |")
+    L += ["", "## Metrics", ""]
+    for case, a, _p in cases:
+        L += [f"### {case} (a = {a})", "",
+              "| metric | SPH | DEM | rel. diff | geometric 24 deg | geometric 30 deg | Lube 2004 |",
+              "|---|---|---|---|---|---|---|"]
+        geo = {th: M.geometric_deposit(a, th) for th in REFERENCE_THETAS} if a else {}
+        for label, key, gkey in METRIC_ROWS:
+            s = loaded.get(("sph", case))
+            d = loaded.get(("dem", case))
+            sv = s[key] if s else math.nan
+            dv = d[key] if d else math.nan
+            gv = [(_fmt(geo[th][gkey]) if gkey and geo else "") for th in REFERENCE_THETAS]
+            lube = _fmt(float(M.lube_runout(a))) if key == "rf_over_ri" and a else ""
+            rel = _rel(dv, sv)
+            L.append(f"| {label} | {_fmt(sv)} | {_fmt(dv)} | "
+                     f"{'n/a' if not _finite(rel) else f'{100 * rel:+.1f} %'} | {gv[0]} | {gv[1]} | {lube} |")
+        d = loaded.get(("dem", case))
+        if d is not None and "share" in d:
+            v = _interp_finite(1.0, d["share"]["t_n"], d["share"]["Ef_over_Ed"])
+            L.append(f"| E_f / E_d at t_n = 1 (DEM) | n/a | {_fmt(v)} | n/a | | | |")
+        L.append("")
+    L += ["## The seed paper's findings", "",
+          "| # | finding | verdict | evidence |", "|---|---|---|---|"]
+    for i, (stmt, verdict, ev) in enumerate(findings(cases, loaded), 1):
+        L.append(f"| {i} | {stmt} | **{verdict}** | {ev} |")
+    L.append("")
+    text = "\n".join(L)
+    with open(os.path.join(results_dir, "summary.md"), "w") as f:
+        f.write(text)
+    return text
+
+
+def make_all(results_dir, cases, set_name=None, runs_info=None):
+    """Write every figure, CSV and summary.md. cases: [(stem, a, case_path)]."""
+    os.makedirs(results_dir, exist_ok=True)
+    cases = sorted(cases, key=lambda c: (c[1] is None, c[1] if c[1] is not None else 0, c[0]))
+    loaded, why = load_metrics(results_dir, cases)
+    fig_side(results_dir, _case_for(cases, A_SMALL), A_SMALL, "fig3.png", loaded)
+    fig_side(results_dir, _case_for(cases, A_LARGE), A_LARGE, "fig4.png", loaded)
+    fig5(results_dir, cases, loaded)
+    fig6(results_dir, cases, loaded)
+    fig7(results_dir, cases, loaded)
+    fig8(results_dir, cases, loaded)
+    return summary_md(results_dir, set_name or os.path.basename(os.path.abspath(results_dir)),
+                      cases, loaded, why, runs_info)

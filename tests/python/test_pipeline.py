@@ -1,0 +1,150 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""scripts/compare --figures-only on fake outputs of both solvers: every
+figure, CSV and summary.md is written, with finite values; missing outputs
+are n/a, not a crash."""
+
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+SCRIPTS = os.path.join(ROOT, "scripts")
+if SCRIPTS not in sys.path:
+    sys.path.insert(0, SCRIPTS)
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+
+from collapse.figures import OUTPUT_PATTERN  # noqa: E402
+from test_output_reader import write_fake_run  # noqa: E402
+
+A_VALUES = (0.55, 1.0, 2.0)
+FILES = ["fig3.png", "fig4.png", "fig5.png", "fig6.png", "fig7.png", "fig8.png",
+         "fig5.csv", "fig6.csv", "fig7.csv", "fig8.csv", "summary.md"]
+
+
+def make_set(tmp_path, solvers=("sph", "dem"), skip=()):
+    set_dir = tmp_path / "fakeset"
+    set_dir.mkdir()
+    res = tmp_path / "results"
+    res.mkdir()
+    for a in A_VALUES:
+        stem = f"a{a}"
+        (set_dir / f"{stem}.toml").write_text(
+            f'name = "{stem}"\n[geometry]\nr_i = 5.68e-3\naspect_ratio = {a}\n'
+            "[run]\nt_max = 1.0\noutput_interval = 0.05\n")
+        for solver in solvers:
+            if (solver, a) in skip:
+                continue
+            out = res / OUTPUT_PATTERN[solver].format(case=stem)
+            out.parent.mkdir(parents=True, exist_ok=True)
+            # SPH at its friction angle; DEM at a lower repose angle, so a
+            # longer runout, as the seed found
+            write_fake_run(str(out), solver, a, theta=30.0 if solver == "sph" else 27.0)
+    return set_dir, res
+
+
+def run_compare(set_dir, res, *extra):
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+    return subprocess.run(["/usr/bin/python3", os.path.join(SCRIPTS, "compare"), str(set_dir),
+                           "--results", str(res), *extra],
+                          capture_output=True, text=True, env=env, timeout=120)
+
+
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def test_figures_only_writes_everything_finite(tmp_path):
+    set_dir, res = make_set(tmp_path)
+    p = run_compare(set_dir, res, "--figures-only")
+    assert p.returncode == 0, p.stderr
+    for name in FILES:
+        assert (res / name).stat().st_size > 0, name
+    fig5 = read_csv(res / "fig5.csv")
+    for solver in ("sph", "dem"):
+        rows = [r for r in fig5 if r["solver"] == solver]
+        assert sorted(float(r["a"]) for r in rows) == list(A_VALUES)
+        for r in rows:
+            for k in ("hf_over_hi", "hf_over_ri", "rf_over_ri"):
+                assert math.isfinite(float(r[k]))
+    assert {"geometric_theta24", "geometric_theta30", "lube2004"} <= {r["solver"] for r in fig5}
+    for name, cols in (("fig6.csv", ["t_n", "h_center_over_hi", "h_corner_over_hi"]),
+                       ("fig7.csv", ["a", "dE_over_Epi"]), ("fig8.csv", ["a", "t_n", "Ef_over_Ed"])):
+        rows = read_csv(res / name)
+        assert rows, name
+        for r in rows:
+            for k in cols:
+                assert math.isfinite(float(r[k])), (name, k, r)
+    assert {r["solver"] for r in read_csv(res / "fig6.csv")} == {"sph", "dem"}
+    assert {float(r["a"]) for r in read_csv(res / "fig8.csv")} == set(A_VALUES)
+    summary = (res / "summary.md").read_text()
+    for word in ("h_f / h_i", "r_f / r_i", "dE / E_pi", "0:00:12"):
+        assert word in summary
+    verdicts = [line.split("|")[3].strip() for line in summary.splitlines()
+                if line.startswith("| ") and "**" in line]
+    assert len(verdicts) == 6
+    # the fake deposits are geometric: flat top at 0.55, cone at 2.0, DEM runout larger,
+    # dE/E_pi growing with a, friction share growing in time and largest at 0.55
+    assert verdicts == ["**holds**"] * 6, summary
+
+
+def test_missing_outputs_are_na(tmp_path):
+    set_dir, res = make_set(tmp_path, solvers=("sph",), skip={("sph", 2.0)})
+    p = run_compare(set_dir, res, "--figures-only")
+    assert p.returncode == 0, p.stderr
+    for name in FILES:
+        assert (res / name).exists(), name
+    summary = (res / "summary.md").read_text()
+    assert "n/a (no output)" in summary
+    assert "**n/a**" in summary
+    assert not read_csv(res / "fig8.csv")       # no DEM: header only
+
+
+def test_runs_are_skipped_when_solvers_are_not_built(tmp_path):
+    set_dir, res = make_set(tmp_path, solvers=())
+    env_build = tmp_path / "nobuild"
+    env_build.mkdir()
+    env = dict(os.environ, COLLAPSE_BUILD_DIR=str(env_build), PYTHONDONTWRITEBYTECODE="1")
+    p = subprocess.run(["/usr/bin/python3", os.path.join(SCRIPTS, "compare"), str(set_dir),
+                        "--results", str(res)], capture_output=True, text=True, env=env,
+                       timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.count("not built") == 6
+    assert "not built" in (res / "summary.md").read_text()
+
+
+def test_up_to_date_decision(tmp_path):
+    """A completed output with a matching sidecar is reused; a changed case is not."""
+    import importlib.machinery
+    import importlib.util
+    loader = importlib.machinery.SourceFileLoader("compare_mod", os.path.join(SCRIPTS, "compare"))
+    spec = importlib.util.spec_from_loader("compare_mod", loader)
+    cmp = importlib.util.module_from_spec(spec)
+    loader.exec_module(cmp)
+    set_dir, res = make_set(tmp_path, solvers=("sph",))
+    case = str(set_dir / "a1.0.toml")
+    assert cmp.up_to_date(str(res), "sph", "a1.0", case) == (False, "no sidecar")
+    with open(cmp.sidecar_path(str(res), "sph", "a1.0"), "w") as f:
+        json.dump({"case_sha256": cmp.case_sha256(case)}, f)
+    out = res / "sph_a1.0.h5"
+    os.utime(out, (os.path.getmtime(case) + 10,) * 2)
+    assert cmp.up_to_date(str(res), "sph", "a1.0", case) == (True, "up to date")
+    with open(case, "a") as f:
+        f.write("# edited\n")
+    os.utime(out, (os.path.getmtime(case) + 10,) * 2)
+    assert cmp.up_to_date(str(res), "sph", "a1.0", case) == (False, "case changed")
+    # a killed run is never up to date
+    write_fake_run(str(out), "sph", 1.0, status="running")
+    with open(cmp.sidecar_path(str(res), "sph", "a1.0"), "w") as f:
+        json.dump({"case_sha256": cmp.case_sha256(case)}, f)
+    os.utime(out, (os.path.getmtime(case) + 10,) * 2)
+    assert cmp.up_to_date(str(res), "sph", "a1.0", case) == (False, "status running")
+    with pytest.raises(SystemExit):
+        cmp.main([str(tmp_path / "missing_dir")])
