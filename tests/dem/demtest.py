@@ -61,7 +61,7 @@ def run(script, workdir=None, nproc=1, extra_args=(), timeout=600):
         env["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
         cmd = ["mpirun", "--oversubscribe", "-np", str(nproc)] + cmd
     p = subprocess.run(cmd, cwd=workdir, env=env, capture_output=True, text=True, timeout=timeout)
-    log = open(os.path.join(workdir, "log.test")).read() if os.path.exists(
+    log = open(os.path.join(workdir, "log.test"), errors="replace").read() if os.path.exists(
         os.path.join(workdir, "log.test")) else ""
     if p.returncode != 0 or "ERROR" in log:
         sys.stderr.write(p.stdout[-3000:] + p.stderr[-3000:] + log[-3000:])
