@@ -148,7 +148,12 @@ def fig_side(results_dir, case, a, fname, loaded):
     xmax, zmax = 1.5, 0.5
     for j, solver in enumerate(SOLVERS):
         m = loaded.get((solver, case)) if case else None
-        for i, (which, lab) in enumerate(((0, "initial"), (-1, "final"))):
+        final = -1
+        if m is not None and _finite(m["t_f"]):
+            with RunFile(m["path"]) as rf:
+                later = [f.index for f in rf.frames if f.time >= m["t_f"] * (1 - 1e-9)]
+            final = later[0] if later else -1
+        for i, (which, lab) in enumerate(((0, "initial"), (final, "final"))):
             ax = axes[i][j]
             if m is None:
                 ax.text(0.5, 0.5, f"{LABEL[solver]}: n/a", ha="center", va="center",
@@ -160,7 +165,7 @@ def fig_side(results_dir, case, a, fname, loaded):
             if _finite(m["rf_over_ri"]):
                 xmax = max(xmax, 1.15 * m["rf_over_ri"])
             zmax = max(zmax, 1.1 * m["h_i"] / m["r_i"])
-            if which == -1 and m.get("profile_final") is not None:
+            if i == 1 and m.get("profile_final") is not None:
                 p = m["profile_final"]
                 rr = np.concatenate([-p.r[::-1], p.r]) / m["r_i"]
                 hh = np.concatenate([p.h[::-1], p.h]) / m["r_i"]
@@ -233,7 +238,7 @@ def fig6(results_dir, cases, loaded):
         ax.plot(h["t_n"][ok], h["h_center_over_hi"][ok], "-o", ms=3, color=COLOR[solver],
                 label=f"{LABEL[solver]} centre")
         ax.plot(h["t_n"][ok], h["h_corner_over_hi"][ok], "--^", ms=3, color=COLOR[solver],
-                label=f"{LABEL[solver]} corner (r = r_i)")
+                label=f"{LABEL[solver]} corner (r = r_i - s)")
     _write_csv(os.path.join(results_dir, "fig6.csv"),
                ["solver", "t_n", "h_center_over_hi", "h_corner_over_hi"], rows)
     if not rows:
@@ -391,7 +396,7 @@ def findings(cases, loaded):
 METRIC_ROWS = (
     ("h_f / h_i", "hf_over_hi", "hf_over_hi"),
     ("h_f / r_i", "hf_over_ri", "h_f"),
-    ("h_corner / h_i (r = r_i)", "hcorner_over_hi", None),
+    ("h_corner / h_i (r = r_i - s)", "hcorner_over_hi", None),
     ("r_f / r_i", "rf_over_ri", "r_f"),
     ("dE / E_pi", "dE_over_Epi", "dE_over_Epi"),
     ("E_pi (J)", "E_pi", None),

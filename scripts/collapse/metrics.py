@@ -23,7 +23,10 @@ Free surface h(r)  (surface_profile)
        column at most, and a ring of radius r has about pi r / c columns, so
        it cannot make a ring look covered.
 h_f = h(0)  height at the centre (the column on the axis).
-h_corner = h(r_i), linear interpolation between rings.
+h_corner = h(r_i - s), linear interpolation between rings: the corner of the
+     initial column, taken one particle size inside the initial wall so that
+     the initial column gives h_i and not a value halfway down its smeared
+     vertical edge.
 r_f  runout: the radius beyond which the deposit is thinner than one particle
      size, i.e. the outermost crossing of h(r) = s (linear interpolation
      between the outermost ring with h >= s and the next one). For a deposit
@@ -89,6 +92,11 @@ def case_geometry(case, solver):
         "settle_fraction": float(run.get("settle_ke_fraction", DEFAULT_SETTLE_FRACTION)),
         "settle_min_time": float(run.get("settle_min_time", 0.0)),
     }
+
+
+def corner_radius(geo):
+    """Where the corner height is read: r_i - s."""
+    return geo["r_i"] - geo["size"]
 
 
 def granular_mask(frame):
@@ -357,7 +365,7 @@ def run_metrics(run, with_history=True):
         if frames:
             prof = frame_profile(rf.frame(-1), solver, geo["size"])
             out["h_f"] = prof.centre
-            out["h_corner"] = prof.at(geo["r_i"])
+            out["h_corner"] = prof.at(corner_radius(geo))
             out["r_f"] = prof.runout()
         else:
             prof = None
@@ -374,7 +382,7 @@ def run_metrics(run, with_history=True):
                 p = frame_profile(rf.frame(info), solver, geo["size"])
                 ht.append(info.time)
                 hc.append(p.centre / geo["h_i"])
-                hk.append(p.at(geo["r_i"]) / geo["h_i"])
+                hk.append(p.at(corner_radius(geo)) / geo["h_i"])
             ht = np.array(ht)
             out["history"] = {"t": ht, "t_n": ht / tn_scale,
                               "h_center_over_hi": np.array(hc),

@@ -199,9 +199,9 @@ def test_deposit_metrics_within_one_percent(deposits, kind, a):
     E_pi = M.potential_energy(ini[:, 2], 1.0 / len(ini))
     E_pf = M.potential_energy(fin[:, 2], 1.0 / len(fin))
     assert M.energy_loss_fraction(E_pi, E_pf) == pytest.approx(ref["dE_over_Epi"], rel=0.01)
-    # the corner height follows the body's surface at r = r_i
-    corner = float(M.geometric_surface(1.0, a, THETA))
-    assert prof.at(1.0) == pytest.approx(corner, abs=1.5 * s)
+    # the corner height follows the body's surface at r = r_i - s
+    corner = float(M.geometric_surface(1.0 - s, a, THETA))
+    assert prof.at(1.0 - s) == pytest.approx(corner, abs=0.5 * s)
 
 
 @pytest.mark.parametrize("kind", ["sph", "dem"])
@@ -214,6 +214,8 @@ def test_initial_column_profile(deposits, kind):
     assert prof.runout() == pytest.approx(1.0, abs=2.5 * s)
     inner = prof.r < 0.8
     assert np.all(np.abs(prof.h[inner] - 0.55) < s)
+    # the corner, one particle size inside the initial wall, is at full height
+    assert prof.at(M.corner_radius({"r_i": 1.0, "size": s})) == pytest.approx(0.55, abs=s)
 
 
 @pytest.mark.parametrize("kind", ["sph", "dem"])
