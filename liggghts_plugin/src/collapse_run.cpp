@@ -1,5 +1,441 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 #include "collapse_run.hpp"
-namespace collapse { namespace dem {
-int run_case(const std::string&, std::string, std::string, const std::vector<char*>&) { return 1; }
-}}
+
+#include <mpi.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "atom.h"
+#include "common/case.hpp"
+#include "common/output.hpp"
+#include "common/progress.hpp"
+#include "fix.h"
+#include "input.h"
+#include "lammps.h"
+#include "modify.h"
+#include "register_styles.h"
+#include "update.h"
+
+namespace collapse {
+namespace dem {
+
+namespace {
+
+int rank() {
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+std::string fmt(double v) {
+  char b[64];
+  snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+bool is_prime(long n) {
+  if (n < 2) return false;
+  for (long d = 2; d * d <= n; ++d)
+    if (n % d == 0) return false;
+  return true;
+}
+// LIGGGHTS wants its random seeds prime and > 10000.
+long prime_seed(long seed, int k) {
+  long n = 10007 + (seed * 7919 + k * 104729) % 100000000;
+  while (!is_prime(n)) ++n;
+  return n;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+bool file_exists(const std::string& p) {
+  struct stat st;
+  return stat(p.c_str(), &st) == 0;
+}
+
+void mkdirs(const std::string& p) {
+  std::string cur;
+  for (size_t i = 0; i < p.size(); ++i) {
+    cur += p[i];
+    if (p[i] == '/' || i + 1 == p.size()) mkdir(cur.c_str(), 0755);
+  }
+}
+
+using Vars = std::vector<std::pair<std::string, std::string>>;
+
+// A LIGGGHTS instance with our styles and the case variables.
+struct Instance {
+  LAMMPS_NS::LAMMPS* lmp = nullptr;
+  Instance(const std::vector<char*>& user_args, const std::string& log, const Vars& vars) {
+    std::vector<std::string> store;
+    bool has_log = false;
+    for (size_t i = 1; i < user_args.size(); ++i)
+      if (!strcmp(user_args[i], "-log") || !strcmp(user_args[i], "-l")) has_log = true;
+    store.push_back(user_args.empty() ? "liggghts-collapse" : user_args[0]);
+    for (size_t i = 1; i < user_args.size(); ++i) store.push_back(user_args[i]);
+    if (!has_log) {
+      store.push_back("-log");
+      store.push_back(log);
+    }
+    std::vector<char*> argv;
+    for (auto& s : store) argv.push_back(const_cast<char*>(s.c_str()));
+    int argc = static_cast<int>(argv.size());
+    char** a = argv.data();
+    lmp = new LAMMPS_NS::LAMMPS(argc, a, MPI_COMM_WORLD);
+    collapse::register_liggghts_styles(lmp);
+    for (auto& kv : vars) cmd("variable " + kv.first + " string " + kv.second);
+  }
+  ~Instance() { delete lmp; }
+  void cmd(const std::string& c) { lmp->input->one(c.c_str()); }
+  void file(const std::string& path) { lmp->input->file(path.c_str()); }
+  LAMMPS_NS::Fix* fix(const char* id) {
+    int i = lmp->modify->find_fix(id);
+    return i < 0 ? nullptr : lmp->modify->fix[i];
+  }
+  double fv(const char* id, int k) { return fix(id)->compute_vector(k); }
+  double time() { return lmp->update->get_cur_time(); }
+  long step() { return static_cast<long>(lmp->update->ntimestep); }
+};
+
+// Rank 0 receives all particles sorted by tag: x(3) v(3) omega(3) radius.
+struct Gathered {
+  std::vector<double> x, v, w, r;
+  size_t n = 0;
+};
+
+Gathered gather(LAMMPS_NS::LAMMPS* lmp) {
+  LAMMPS_NS::Atom* atom = lmp->atom;
+  const int nl = atom->nlocal;
+  std::vector<double> buf(static_cast<size_t>(nl) * 11);
+  for (int i = 0; i < nl; ++i) {
+    double* b = &buf[11 * i];
+    b[0] = atom->tag[i];
+    for (int q = 0; q < 3; ++q) {
+      b[1 + q] = atom->x[i][q];
+      b[4 + q] = atom->v[i][q];
+      b[7 + q] = atom->omega[i][q];
+    }
+    b[10] = atom->radius[i];
+  }
+  int nprocs = 1, me = rank();
+  MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
+  int cnt = nl * 11;
+  std::vector<int> counts(nprocs), displs(nprocs);
+  MPI_Gather(&cnt, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::vector<double> all;
+  if (me == 0) {
+    int tot = 0;
+    for (int p = 0; p < nprocs; ++p) {
+      displs[p] = tot;
+      tot += counts[p];
+    }
+    all.resize(tot);
+  }
+  MPI_Gatherv(buf.data(), cnt, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+              0, MPI_COMM_WORLD);
+  Gathered g;
+  if (me != 0) return g;
+  g.n = all.size() / 11;
+  std::vector<size_t> order(g.n);
+  for (size_t i = 0; i < g.n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return all[11 * a] < all[11 * b]; });
+  g.x.resize(3 * g.n);
+  g.v.resize(3 * g.n);
+  g.w.resize(3 * g.n);
+  g.r.resize(g.n);
+  for (size_t k = 0; k < g.n; ++k) {
+    const double* b = &all[11 * order[k]];
+    for (int q = 0; q < 3; ++q) {
+      g.x[3 * k + q] = b[1 + q];
+      g.v[3 * k + q] = b[4 + q];
+      g.w[3 * k + q] = b[7 + q];
+    }
+    g.r[k] = b[10];
+  }
+  return g;
+}
+
+// Deposit shape from rank-0 data: height at the centre (top of the spheres
+// within one diameter of the axis) and runout (99th percentile and maximum
+// of r + radius of the spheres).
+void deposit(const Gathered& g, double d_p, double& h_centre, double& r_f99, double& r_fmax,
+             double& z_mean) {
+  h_centre = r_f99 = r_fmax = z_mean = 0;
+  if (g.n == 0) return;
+  std::vector<double> rr(g.n);
+  for (size_t k = 0; k < g.n; ++k) {
+    const double x = g.x[3 * k], y = g.x[3 * k + 1], z = g.x[3 * k + 2];
+    const double rp = std::sqrt(x * x + y * y);
+    rr[k] = rp + g.r[k];
+    if (rp < d_p) h_centre = std::max(h_centre, z + g.r[k]);
+    z_mean += z;
+  }
+  z_mean /= static_cast<double>(g.n);
+  std::sort(rr.begin(), rr.end());
+  r_fmax = rr.back();
+  r_f99 = rr[static_cast<size_t>(0.99 * (g.n - 1))];
+}
+
+}  // namespace
+
+int run_case(const std::string& case_path, std::string out_dir, std::string scripts_dir,
+             const std::vector<char*>& liggghts_args) {
+  const int me = rank();
+  Case c;
+  try {
+    c = load_case(case_path);
+  } catch (const std::exception& e) {
+    if (me == 0) std::cerr << "liggghts-collapse: " << e.what() << "\n";
+    return 2;
+  }
+  if (me == 0)
+    for (auto& w : c.warnings) std::cerr << "warning: " << w << "\n";
+  if (out_dir.empty()) out_dir = "out/" + c.name;
+  if (scripts_dir.empty()) {
+    const char* env = getenv("COLLAPSE_DEM_SCRIPTS");
+    scripts_dir = env ? env : COLLAPSE_DEM_SCRIPTS_DIR;
+  }
+  if (me == 0) mkdirs(out_dir);
+  MPI_Barrier(MPI_COMM_WORLD);
+
+  const DemParams& p = c.dem;
+  const double r_i = c.geometry.r_i, h_i = c.geometry.h_i, d = p.d_p;
+  const double rho = p.density * p.density_scale;
+  const double E_pi = p.potential_energy;
+  const long n = p.n_particles;
+  // insertion region: loose (volume fraction 0.25) above the base
+  const double ins_r = r_i - 0.5 * d * 1.01;
+  const double vp = M_PI / 6 * d * d * d;
+  const double ins_h = n * vp / (0.25 * M_PI * ins_r * ins_r);
+  const double ins_zlo = 0.5 * d, ins_zhi = ins_zlo + ins_h;
+  const double wall_speed = c.wall.kind == WallKind::expanding_cylinder ? c.wall.speed : 0.0;
+  const double runout_guess = std::max(4.0 * r_i, r_i + 1.5 * wall_speed * c.run.t_max + 2 * r_i);
+  const double box_r = std::max(runout_guess, 3.0 * h_i + r_i);
+  const double box_zhi = std::max(ins_zhi, c.wall.height) + 2 * d;
+
+  Vars vars = {
+      {"scripts", scripts_dir},
+      {"packfile", out_dir + "/packing.restart"},
+      {"dt", fmt(p.dt)},
+      {"g", fmt(c.gravity)},
+      {"d_p", fmt(d)},
+      {"radius", fmt(0.5 * d)},
+      {"density", fmt(rho)},
+      {"n_particles", std::to_string(n)},
+      {"r_i", fmt(r_i)},
+      {"h_i", fmt(h_i)},
+      {"wall_height", fmt(c.wall.height)},
+      {"wall_speed", fmt(wall_speed)},
+      {"wall_kind", c.wall.kind == WallKind::expanding_cylinder ? "1" : "0"},
+      {"kn", fmt(p.kn)},
+      {"ks", fmt(p.ks)},
+      {"kn_wall", fmt(p.kn_wall)},
+      {"ks_wall", fmt(p.ks_wall)},
+      {"e", fmt(p.restitution)},
+      {"e_wall", fmt(p.wall_restitution)},
+      {"mu", fmt(p.mu)},
+      {"mu_wall", fmt(p.mu_wall)},
+      {"rotres", fmt(p.rotational_resistance)},
+      {"tallies", p.tallies ? "on" : "off"},
+      {"skin", fmt(0.1 * d)},
+      {"box_r", fmt(box_r)},
+      {"box_zhi", fmt(box_zhi)},
+      {"ins_r", fmt(ins_r)},
+      {"ins_zlo", fmt(ins_zlo)},
+      {"ins_zhi", fmt(ins_zhi)},
+      {"seed1", std::to_string(prime_seed(p.seed, 1))},
+      {"seed2", std::to_string(prime_seed(p.seed, 2))},
+      {"seed3", std::to_string(prime_seed(p.seed, 3))},
+  };
+
+  // ------------------------------------------------------------ packing
+  // The fingerprint: every variable plus the packing script's text.
+  std::string key;
+  for (auto& kv : vars)
+    if (kv.first != "scripts" && kv.first != "packfile" && kv.first != "wall_speed" &&
+        kv.first != "wall_kind" && kv.first != "wall_height" && kv.first != "box_r")
+      key += kv.first + "=" + kv.second + "\n";
+  key += "pack.in=" + std::to_string(std::hash<std::string>{}(read_text(scripts_dir + "/pack.in") +
+                                                               read_text(scripts_dir + "/common.in")));
+  key += "\nbox_r=" + fmt(box_r) + "\n";
+  const std::string keyfile = out_dir + "/packing.key";
+  int reuse = 0;
+  if (me == 0) reuse = file_exists(out_dir + "/packing.restart") && read_text(keyfile) == key;
+  MPI_Bcast(&reuse, 1, MPI_INT, 0, MPI_COMM_WORLD);
+
+  double porosity = 0, h_pack = 0;
+  if (!reuse) {
+    if (me == 0) std::cerr << "liggghts-collapse: packing " << n << " spheres\n";
+    Instance L(liggghts_args, out_dir + "/log.packing.liggghts", vars);
+    L.file(scripts_dir + "/pack.in");
+    const long natoms = static_cast<long>(L.lmp->atom->natoms);
+    if (natoms != n && me == 0)
+      std::cerr << "warning: inserted " << natoms << " of " << n << " spheres\n";
+    const double t_fall = std::sqrt(2 * ins_zhi / c.gravity);
+    const long chunk = std::max(1L, static_cast<long>(std::lround(0.01 / p.dt)));
+    const double t_min = 2 * t_fall, t_max_pack = std::max(1.0, 40 * t_fall);
+    while (true) {
+      L.cmd("run " + std::to_string(chunk) + " pre no post no");
+      const double ke = L.fv("eb", 1) + L.fv("eb", 2);
+      const double t = L.time();
+      if ((t > t_min && ke < 0.1 * c.run.settle_ke_fraction * E_pi) || t > t_max_pack) break;
+    }
+    L.cmd("write_restart " + out_dir + "/packing.restart");
+    Gathered g = gather(L.lmp);
+    if (me == 0) {
+      double hc, rf, rm, zm;
+      deposit(g, d, hc, rf, rm, zm);
+      h_pack = 2 * zm;  // uniform column: mean centre height = h/2
+      porosity = 1 - g.n * vp / (M_PI * r_i * r_i * h_pack);
+      std::ofstream(keyfile) << key;
+      std::ofstream(out_dir + "/packing.json")
+          << "{\"particles\": " << g.n << ", \"porosity\": " << fmt(porosity)
+          << ", \"height\": " << fmt(h_pack) << ", \"h_i\": " << fmt(h_i)
+          << ", \"target_porosity\": " << fmt(p.porosity) << "}\n";
+      std::cerr << "liggghts-collapse: packing done: " << g.n << " spheres, porosity "
+                << porosity << " (target " << p.porosity << "), height " << h_pack
+                << " m (h_i " << h_i << " m)\n";
+    }
+  } else if (me == 0) {
+    std::cerr << "liggghts-collapse: reusing " << out_dir << "/packing.restart\n";
+    std::string js = read_text(out_dir + "/packing.json");
+    auto num = [&](const char* k) {
+      size_t pos = js.find(std::string("\"") + k + "\": ");
+      return pos == std::string::npos ? 0.0 : atof(js.c_str() + pos + strlen(k) + 4);
+    };
+    porosity = num("porosity");
+    h_pack = num("height");
+  }
+  MPI_Bcast(&porosity, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  MPI_Bcast(&h_pack, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+
+  // ------------------------------------------------------------ collapse
+  install_interrupt_handlers();
+  Instance L(liggghts_args, out_dir + "/log.collapse.liggghts", vars);
+  L.file(scripts_dir + "/collapse.in");
+  const long particles = static_cast<long>(L.lmp->atom->natoms);
+
+  std::unique_ptr<OutputWriter> out;
+  const std::vector<std::string> extras = {"energy_balance", "wall_radial_force", "wall_contacts",
+                                           "base_contacts"};
+  if (me == 0) {
+    out.reset(new OutputWriter(out_dir + "/dem.h5", "dem", c, {}, extras));
+    out->set_attribute("packing_porosity", porosity);
+    out->set_attribute("packing_height", h_pack);
+  }
+  Progress progress("dem " + c.name, c.run.t_max);
+  const auto t_start = std::chrono::steady_clock::now();
+  auto wall_seconds = [&]() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  };
+
+  const long per_output = std::max(1L, static_cast<long>(std::lround(c.run.output_interval / p.dt)));
+  const long max_steps = static_cast<long>(std::ceil(c.run.t_max / p.dt - 1e-9));
+  int n_out = 0;
+  bool settled = false;
+  double t_f = -1;
+
+  auto write_output = [&](bool force_frame) {
+    SeriesRow row;
+    row.time = L.time();
+    row.potential_energy = L.fv("eb", 0);
+    row.kinetic_energy = L.fv("eb", 1);
+    row.rotational_energy = L.fv("eb", 2);
+    row.elastic_energy = L.fv("eb", 3);
+    row.dissipated_friction = L.fv("eb", 4);
+    row.dissipated_damping = L.fv("eb", 5);
+    row.dissipated_rotational_resistance = L.fv("eb", 6);
+    row.wall_work = L.fv("eb", 7);
+    row.wall_radius = L.fv("w", 0);
+    std::vector<double> ex = {L.fv("eb", 8), L.fv("w", 1), L.fv("w", 6), L.fv("w", 7)};
+    const bool frame = force_frame || (n_out % c.run.frame_every == 0);
+    Gathered g;
+    if (frame) g = gather(L.lmp);
+    if (me == 0) {
+      out->append_series(row, ex);
+      if (frame) {
+        std::vector<FrameField> fields = {{"radius", 1, g.r.data()},
+                                          {"angular_velocity", 3, g.w.data()}};
+        out->write_frame(row.time, L.step(), g.n, g.x.data(), g.v.data(), fields);
+      }
+      out->update_progress(L.step(), particles, wall_seconds());
+    }
+    ++n_out;
+    return row;
+  };
+
+  L.cmd("run 0");
+  write_output(true);
+  RunStatus status = RunStatus::completed;
+  std::string message;
+  long done = 0;
+  while (done < max_steps) {
+    const long nrun = std::min(per_output, max_steps - done);
+    L.cmd("run " + std::to_string(nrun) + " pre no post no");
+    done += nrun;
+    progress.update(L.time(), L.step());
+    const double ke = L.fv("eb", 1) + L.fv("eb", 2);
+    const double wall_contacts = L.fv("w", 6);
+    if (!std::isfinite(ke)) {
+      status = RunStatus::diverged;
+      message = "kinetic energy is not finite";
+    }
+    const bool last = done >= max_steps || status != RunStatus::completed;
+    int stop_now = 0;
+    if (c.run.end == EndCondition::settled && L.time() >= c.run.settle_min_time &&
+        ke < c.run.settle_ke_fraction * E_pi && wall_contacts == 0 && L.time() > 0) {
+      settled = true;
+      t_f = L.time();
+      stop_now = 1;
+    }
+    if (interrupt_requested()) stop_now = 2;
+    MPI_Allreduce(MPI_IN_PLACE, &stop_now, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    if (stop_now == 2) {
+      status = RunStatus::interrupted;
+      message = "SIGINT/SIGTERM";
+    }
+    write_output(last || stop_now != 0);
+    if (c.run.checkpoint_every > 0 && n_out % c.run.checkpoint_every == 0)
+      L.cmd("write_restart " + out_dir + "/checkpoint.restart");
+    if (last || stop_now) break;
+  }
+  progress.finish(L.time(), L.step());
+
+  Gathered g = gather(L.lmp);
+  if (me == 0) {
+    double hc, rf, rm, zm;
+    deposit(g, d, hc, rf, rm, zm);
+    out->set_attribute("settled", settled ? 1.0 : 0.0);
+    out->set_attribute("t_f", settled ? t_f : L.time());
+    out->set_attribute("h_f", hc);
+    out->set_attribute("r_f", rf);
+    out->set_attribute("r_f_max", rm);
+    out->update_progress(L.step(), particles, wall_seconds());
+    out->set_status(status, message);
+    std::cerr << "liggghts-collapse: " << to_string(status) << (settled ? " (settled)" : "")
+              << " at t = " << L.time() << " s, h_f/r_i = " << hc / r_i
+              << ", r_f/r_i = " << rf / r_i << "; output " << out->path() << "\n";
+  }
+  return status == RunStatus::completed ? 0 : 1;
+}
+
+}  // namespace dem
+}  // namespace collapse
