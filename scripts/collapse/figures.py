@@ -316,7 +316,10 @@ def _verdict(flags):
 
 
 def findings(cases, loaded):
-    """[(statement, verdict, evidence)] for the seed's qualitative findings."""
+    """[(statement, verdict, evidence)] for the seed's qualitative findings.
+    Only completed runs count; a run still 'running' (killed) or diverged is
+    plotted but not judged."""
+    loaded = {k: v for k, v in loaded.items() if v is not None and v["status"] == "completed"}
     out = []
     # 1 deposit keeps its height at a = 0.55
     case = _case_for(cases, A_SMALL)

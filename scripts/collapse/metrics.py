@@ -358,6 +358,8 @@ def run_metrics(run, with_history=True):
         out["dE_over_Epi"] = energy_loss_fraction(E_pi, E_pf)
         t_f, method = settling_time(s, E_pi, geo["settle_fraction"], geo["settle_min_time"],
                                     rf.attr_float("t_f"))
+        if method == "attribute" and out["settled"] == 0:
+            method = "attribute (not settled)"
         if not (np.isfinite(t_f) and t_f > 0) and frames:
             t_f, method = frames[-1].time, "not_settled"
         out["t_f"], out["t_f_method"] = t_f, method

@@ -97,13 +97,25 @@ def test_figures_only_writes_everything_finite(tmp_path):
 
 def test_missing_outputs_are_na(tmp_path):
     set_dir, res = make_set(tmp_path, solvers=("sph",), skip={("sph", 2.0)})
+    # a killed run: plotted, listed with its status, not judged
+    write_fake_run(str(res / "sph_a0.55.h5"), "sph", 0.55, status="running", ragged=True)
+    (res / "dem_a1.0").mkdir()
+    (res / "dem_a1.0" / "dem.h5").write_bytes(b"truncated garbage")
     p = run_compare(set_dir, res, "--figures-only")
     assert p.returncode == 0, p.stderr
     for name in FILES:
         assert (res / name).exists(), name
     summary = (res / "summary.md").read_text()
     assert "n/a (no output)" in summary
-    assert "**n/a**" in summary
+    assert "n/a (unreadable" in summary
+    assert "| SPH | a0.55 | 0.55 | running |" in summary
+    rows = {int(line.split("|")[1]): line.split("|")[3].strip() for line in summary.splitlines()
+            if line.startswith("| ") and "**" in line}
+    assert rows[1] == "**n/a**"        # a = 0.55: only a killed run
+    assert rows[2] == "**n/a**"        # a = 2.0: nothing
+    assert rows[3] == "**n/a**"        # no DEM
+    assert rows[4] == "**n/a**"        # a single completed SPH run (a = 1.0)
+    assert {float(r["a"]) for r in read_csv(res / "fig5.csv") if r["solver"] == "sph"} == {0.55, 1.0}
     assert not read_csv(res / "fig8.csv")       # no DEM: header only
 
 
