@@ -111,8 +111,12 @@ struct Instance {
     return i < 0 ? nullptr : lmp->modify->fix[i];
   }
   double fv(const char* id, int k) { return fix(id)->compute_vector(k); }
-  double time() { return lmp->update->get_cur_time(); }
-  long step() { return static_cast<long>(lmp->update->ntimestep); }
+  // time and step relative to set_origin() (the packing's clock runs on)
+  // (constant time step: t = step dt)
+  long step() { return static_cast<long>(lmp->update->ntimestep) - step0; }
+  double time() { return step() * lmp->update->dt; }
+  void set_origin() { step0 = static_cast<long>(lmp->update->ntimestep); }
+  long step0 = 0;
 };
 
 // Rank 0 receives all particles sorted by tag: x(3) v(3) omega(3) radius.
@@ -253,6 +257,7 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
       {"e_wall", fmt(p.wall_restitution)},
       {"mu", fmt(p.mu)},
       {"mu_wall", fmt(p.mu_wall)},
+      {"mu_pack", "0"},
       {"rotres", fmt(p.rotational_resistance)},
       {"tallies", p.tallies ? "on" : "off"},
       {"skin", fmt(0.1 * d)},
@@ -331,6 +336,7 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
   install_interrupt_handlers();
   Instance L(liggghts_args, out_dir + "/log.collapse.liggghts", vars);
   L.file(scripts_dir + "/collapse.in");
+  L.set_origin();
   const long particles = static_cast<long>(L.lmp->atom->natoms);
 
   std::unique_ptr<OutputWriter> out;

@@ -21,7 +21,6 @@ FixRotationalResistance::FixRotationalResistance(LAMMPS* lmp, int narg, char** a
   scalar_flag = 1;
   extscalar = 1;
   global_freq = 1;
-  restart_global = 1;
   time_depend = 1;
 }
 
@@ -55,20 +54,6 @@ double FixRotationalResistance::compute_scalar() {
   double all = 0;
   MPI_Allreduce(&removed_local_, &all, 1, MPI_DOUBLE, MPI_SUM, world);
   return all;
-}
-
-void FixRotationalResistance::write_restart(FILE* fp) {
-  double all = compute_scalar();
-  if (comm->me == 0) {
-    int n = sizeof(double);
-    fwrite(&n, sizeof(int), 1, fp);
-    fwrite(&all, sizeof(double), 1, fp);
-  }
-}
-
-void FixRotationalResistance::restart(char* buf) {
-  // the whole total lives on rank 0 after a restart
-  removed_local_ = (comm->me == 0) ? reinterpret_cast<double*>(buf)[0] : 0.0;
 }
 
 }  // namespace LAMMPS_NS

@@ -7,7 +7,7 @@
 // the value seen by output at that step is the damped one). The rotational
 // kinetic energy removed, sum (1 - FACTOR^2) I omega^2 / 2 with I = 2/5 m r^2,
 // is accumulated; global scalar = cumulative removed energy, summed over all
-// processes (extensive).
+// processes (extensive); it starts at zero when the fix is created.
 #pragma once
 
 #include "fix.h"
@@ -21,8 +21,6 @@ class FixRotationalResistance : public Fix {
   void init() override;
   void end_of_step() override;
   double compute_scalar() override;
-  void write_restart(FILE* fp) override;
-  void restart(char* buf) override;
 
  private:
   double factor_;

@@ -68,7 +68,7 @@ FixWallExpandingCylinder::FixWallExpandingCylinder(LAMMPS* lmp, int narg, char**
   if (mu < 0) error->all(FLERR, "fix wall: mu must be given, >= 0");
   law_.set(kn, kt, e, mu, tdamp);
 
-  t0_ = update->get_cur_time();
+  step0_ = update->ntimestep;
   radius_ = prev_radius_ = r0_;
   wall_speed_ = rate_;
 
@@ -79,7 +79,6 @@ FixWallExpandingCylinder::FixWallExpandingCylinder(LAMMPS* lmp, int narg, char**
   extscalar = 0;
   extvector = 0;
   time_depend = 1;
-  restart_global = 1;
   create_attribute = 1;
 
   grow_arrays(atom->nmax);
@@ -127,7 +126,7 @@ void FixWallExpandingCylinder::apply(bool update_history) {
   const double dt = update->dt;
 
   if (cylinder_) {
-    const double t = update->get_cur_time() - t0_;
+    const double t = static_cast<double>(update->ntimestep - step0_) * dt;
     radius_ = current_radius(t);
     if (ivar_ >= 0) {
       wall_speed_ = (have_prev_ && update_history) ? (radius_ - prev_radius_) / dt : wall_speed_;
@@ -243,28 +242,6 @@ int FixWallExpandingCylinder::pack_exchange(int i, double* buf) {
 int FixWallExpandingCylinder::unpack_exchange(int nlocal, double* buf) {
   for (int q = 0; q < 6; ++q) shear_[nlocal][q] = buf[q];
   return 6;
-}
-
-void FixWallExpandingCylinder::write_restart(FILE* fp) {
-  double loc[3] = {work_, tally_.friction, tally_.damping_normal + tally_.damping_tangential};
-  double all[3];
-  MPI_Allreduce(loc, all, 3, MPI_DOUBLE, MPI_SUM, world);
-  if (comm->me == 0) {
-    double list[5] = {t0_, all[0], all[1], all[2], radius_};
-    int n = sizeof(list);
-    fwrite(&n, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 5, fp);
-  }
-}
-
-void FixWallExpandingCylinder::restart(char* buf) {
-  const double* list = reinterpret_cast<const double*>(buf);
-  t0_ = list[0];
-  if (comm->me == 0) {
-    work_ = list[1];
-    tally_.friction = list[2];
-    tally_.damping_normal = list[3];
-  }
 }
 
 }  // namespace LAMMPS_NS

@@ -10,7 +10,7 @@
 //   fix ID group wall/base_plane z Z0 kn KN kt KT e E mu MU [tdamp R]
 //
 // Cylinder: axis parallel to z through (CX, CY); radius r(t) = R0 + UR t
-// with t the simulated time since the fix was created, or the value of an
+// with t = (step - step at creation) * dt (constant time step), or the value of an
 // equal-style variable (its wall speed is then the finite difference of
 // r over the step). Particles are confined to its inside; zlo/zhi limit the
 // wall's extent (default unbounded). `base Z0` adds the plane z = Z0
@@ -26,7 +26,8 @@
 //   walls (cumulative)  5 damping dissipated at the walls (cumulative)
 //   6 elastic energy stored in the wall contacts  7 cylinder contacts
 //   8 base contacts  9 total normal force on the base
-// Global scalar: the wall work (3).
+// Global scalar: the wall work (3). Tallies start at zero when the fix is
+// created (they are not stored in restart files).
 #pragma once
 
 #include "contact/linear_spring_dashpot.hpp"
@@ -50,8 +51,6 @@ class FixWallExpandingCylinder : public Fix {
   void set_arrays(int i) override;
   int pack_exchange(int i, double* buf) override;
   int unpack_exchange(int nlocal, double* buf) override;
-  void write_restart(FILE* fp) override;
-  void restart(char* buf) override;
 
   double radius() const { return radius_; }
   // Local (this process) values: work, friction, damping, elastic.
@@ -65,7 +64,7 @@ class FixWallExpandingCylinder : public Fix {
   double r0_ = 0, rate_ = 0, cx_ = 0, cy_ = 0, zlo_, zhi_, z0_ = 0;
   char* rvar_ = nullptr;
   int ivar_ = -1;
-  double t0_ = 0;
+  bigint step0_ = 0;  // t = (step - step0) dt (constant dt)
   double radius_ = 0, wall_speed_ = 0, prev_radius_ = 0;
   bool have_prev_ = false;
   collapse::contact::LinearSpringDashpot law_;
