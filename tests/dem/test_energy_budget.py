@@ -1,0 +1,38 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Energy budget of a small column collapse run by `liggghts-collapse -case`
+(packing + expanding wall, ~1500 spheres): E_p + E_k + E_rot + E_el + all
+dissipation - wall work stays constant within 1% of E_pi over the run, read
+from the HDF5 output (series written by the shared writer)."""
+import json
+import os
+import subprocess
+import tempfile
+
+import h5py
+import numpy as np
+import demtest as T
+
+case = os.path.join(os.path.dirname(os.path.abspath(__file__)), "cases", "small_column.toml")
+out = tempfile.mkdtemp(prefix="demtest_budget_")
+p = subprocess.run([T.DRIVER, "-case", case, "-out", out, "-echo", "none"], capture_output=True, text=True)
+print(p.stderr[-1500:])
+assert p.returncode == 0, p.stdout[-3000:]
+E_pi = json.loads(subprocess.run([T.DRIVER, "--check", case], capture_output=True, text=True).stdout)["derived"]["dem"]["potential_energy"]
+with h5py.File(os.path.join(out, "dem.h5")) as f:
+    s = {k: f["series"][k][:] for k in f["series"]}
+    status = f.attrs["status"]
+    particles = int(f.attrs["particles"])
+names = ["potential_energy", "kinetic_energy", "rotational_energy", "elastic_energy",
+         "dissipated_friction", "dissipated_damping", "dissipated_rotational_resistance"]
+total = sum(s[k] for k in names) - s["wall_work"]
+fails = []
+print("particles", particles, "outputs", len(total), "E_pi", E_pi)
+for k in names + ["wall_work"]:
+    print("  %-34s %+.4e -> %+.4e" % (k, s[k][0], s[k][-1]))
+T.check("status completed", 1.0 if status == "completed" else 0.0, 1.0, 0.0, fails)
+T.check_le("max |budget(t) - budget(0)| / E_pi", float(np.max(np.abs(total - total[0]))) / E_pi, 0.01, fails)
+T.check_le("budget series = sum of the parts (extras)", float(np.max(np.abs(total - s["energy_balance"]))) / E_pi, 1e-12, fails)
+T.check_le("-(potential energy released) / E_pi (must be a real collapse)", -(s["potential_energy"][0] - s["potential_energy"][-1]) / E_pi, -0.05, fails)
+T.check_le("-(friction dissipated) / E_pi", -s["dissipated_friction"][-1] / E_pi, -0.01, fails)
+T.check_le("wall work / E_pi (< 0: material pushes the wall)", s["wall_work"][-1] / E_pi, 0.0, fails)
+T.finish(fails)
