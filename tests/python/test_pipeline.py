@@ -160,3 +160,56 @@ def test_up_to_date_decision(tmp_path):
     assert cmp.up_to_date(str(res), "sph", "a1.0", case) == (False, "status running")
     with pytest.raises(SystemExit):
         cmp.main([str(tmp_path / "missing_dir")])
+
+
+FAKE_SOLVER = """#!/usr/bin/python3
+# a stand-in solver: writes a fake output for the case it is given
+import os, re, sys, time
+sys.path.insert(0, {here!r})
+sys.path.insert(0, {scripts!r})
+from test_output_reader import write_fake_run
+args = sys.argv[1:]
+solver = {solver!r}
+if solver == "sph":
+    case, out = args[0], args[args.index("-o") + 1]
+else:
+    case, outdir = args[args.index("-case") + 1], args[args.index("-out") + 1]
+    os.makedirs(outdir, exist_ok=True)
+    out = os.path.join(outdir, "dem.h5")
+a = float(re.search(r"aspect_ratio = ([0-9.]+)", open(case).read()).group(1))
+if os.environ.get("FAKE_FAIL") == solver + str(a):
+    sys.exit(3)
+time.sleep(0.2)
+write_fake_run(out, solver, a, theta=30.0 if solver == "sph" else 27.0)
+print("fake", solver, case, out)
+"""
+
+
+def test_runs_missing_outputs_then_reuses_them(tmp_path):
+    set_dir, res = make_set(tmp_path, solvers=())
+    bindir = tmp_path / "build" / "bin"
+    bindir.mkdir(parents=True)
+    for solver, exe in (("sph", "sph"), ("dem", "liggghts-collapse")):
+        p = bindir / exe
+        p.write_text(FAKE_SOLVER.format(here=HERE, scripts=SCRIPTS, solver=solver))
+        p.chmod(0o755)
+    env = dict(os.environ, COLLAPSE_BUILD_DIR=str(tmp_path / "build"),
+               PYTHONDONTWRITEBYTECODE="1", FAKE_FAIL="dem1.0")
+    cmd = ["/usr/bin/python3", os.path.join(SCRIPTS, "compare"), str(set_dir), "--results",
+           str(res), "--jobs", "2"]
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.count("start ") == 6
+    assert "FAILED dem a1.0: exit 3" in p.stdout
+    for name in FILES:
+        assert (res / name).exists(), name
+    side = json.loads((res / "sph_a2.0.run.json").read_text())
+    assert side["returncode"] == 0 and side["status"] == "completed"
+    assert (res / "logs" / "sph_a2.0.log").read_text().startswith("fake sph")
+    summary = (res / "summary.md").read_text()
+    assert "run failed: exit 3" in summary
+    # second pass: everything that completed is reused, the failed run is retried
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.count("reuse ") == 5
+    assert p.stdout.count("start ") == 1 and "start  dem a1.0" in p.stdout
