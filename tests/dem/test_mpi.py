@@ -1,0 +1,41 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The small column collapse on 2 MPI processes against 1: same final centre
+height and runout within 2%, same particle count, energy budget closed on
+both (within 1% of E_pi). The packing is made once (np 1) and reused."""
+import os
+import shutil
+import subprocess
+import tempfile
+
+import h5py
+import numpy as np
+import demtest as T
+
+case = os.path.join(os.path.dirname(os.path.abspath(__file__)), "cases", "small_column.toml")
+env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+res = {}
+base = tempfile.mkdtemp(prefix="demtest_mpi_")
+for np_ in (1, 2):
+    out = os.path.join(base, "np%d" % np_)
+    os.makedirs(out)
+    if np_ == 2:  # same packing for both
+        for fn in ("packing.restart", "packing.key", "packing.json"):
+            shutil.copy(os.path.join(base, "np1", fn), out)
+    cmd = [T.DRIVER, "-case", case, "-out", out, "-echo", "none"]
+    if np_ > 1:
+        cmd = ["mpirun", "--oversubscribe", "-np", str(np_)] + cmd
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    print(p.stderr.splitlines()[-1] if p.stderr else "")
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    with h5py.File(os.path.join(out, "dem.h5")) as f:
+        s = f["series"]
+        res[np_] = dict(h_f=f.attrs["h_f"], r_f=f.attrs["r_f"], n=int(f.attrs["particles"]),
+                        budget=s["energy_balance"][:], ep0=s["potential_energy"][0])
+fails = []
+T.check("particles np2 = np1", res[2]["n"], res[1]["n"], 0.0, fails)
+T.check("final centre height np2 vs np1", res[2]["h_f"], res[1]["h_f"], 0.02, fails)
+T.check("runout (99th percentile) np2 vs np1", res[2]["r_f"], res[1]["r_f"], 0.02, fails)
+for k in (1, 2):
+    b = res[k]["budget"]
+    T.check_le("np%d: budget drift / E_p(0)" % k, float(np.max(np.abs(b - b[0]))) / res[k]["ep0"], 0.01, fails)
+T.finish(fails)
