@@ -1,0 +1,10 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# The standalone SPH solver: library sph_core (used by the tests) and the
+# executable `sph`.
+add_library(sph_core STATIC solver.cpp run.cpp)
+target_include_directories(sph_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sph_core PUBLIC collapse_common OpenMP::OpenMP_CXX)
+target_compile_options(sph_core PRIVATE -O3 -march=native)
+
+add_executable(sph main.cpp)
+target_link_libraries(sph PRIVATE sph_core)

@@ -1,0 +1,98 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+//
+// sph CASE.toml [-o OUT.h5] [--steps N] [--threads N] [--resume]
+// sph --check CASE.toml
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <string>
+
+#include "common/case.hpp"
+#include "sph/run.hpp"
+
+namespace {
+void usage(std::ostream& os) {
+  os << "usage: sph CASE.toml [-o OUT.h5] [--steps N] [--threads N] [--resume] [--quiet]\n"
+        "       sph --check CASE.toml      print the resolved case (JSON) and exit\n";
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string case_path, output;
+  bool check = false;
+  sph::RunOptions opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* name) -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "sph: " << name << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    try {
+      if (a == "-h" || a == "--help") {
+        usage(std::cout);
+        return 0;
+      } else if (a == "--check") {
+        check = true;
+      } else if (a == "-o" || a == "--output") {
+        output = value("-o");
+      } else if (a == "--steps") {
+        opt.max_steps = std::stol(value("--steps"));
+      } else if (a == "--threads") {
+        opt.threads = std::stoi(value("--threads"));
+        if (opt.threads < 1) throw std::invalid_argument("threads");
+      } else if (a == "--resume") {
+        opt.resume = true;
+      } else if (a == "--quiet") {
+        opt.progress = false;
+      } else if (!a.empty() && a[0] == '-') {
+        std::cerr << "sph: unknown option " << a << "\n";
+        usage(std::cerr);
+        return 2;
+      } else if (case_path.empty()) {
+        case_path = a;
+      } else {
+        std::cerr << "sph: more than one case file given\n";
+        return 2;
+      }
+    } catch (const std::exception&) {
+      std::cerr << "sph: bad value for " << a << "\n";
+      return 2;
+    }
+  }
+  if (case_path.empty()) {
+    usage(std::cerr);
+    return 2;
+  }
+  collapse::Case c;
+  try {
+    c = collapse::load_case(case_path);
+  } catch (const std::exception& e) {
+    std::cerr << "sph: " << e.what() << "\n";
+    return 2;
+  }
+  if (check) {
+    std::cout << c.resolved_json() << std::endl;
+    return 0;
+  }
+  for (const auto& w : c.warnings) std::cerr << "sph: warning: " << w << "\n";
+  if (output.empty()) output = c.name + ".sph.h5";
+  opt.output = output;
+  try {
+    const sph::RunResult r = sph::run_case(c, opt);
+    std::cerr << "sph: " << r.status << " at t = " << r.t_end << " s after " << r.steps << " steps ("
+              << r.particles << " particles, " << r.wall_seconds << " s";
+    if (r.wall_seconds > 0) std::cerr << ", " << r.pairs / r.wall_seconds << " pairs/s";
+    std::cerr << ")";
+    if (r.status == "completed") std::cerr << ", t_f = " << r.t_f << " s, settled = " << r.settled;
+    std::cerr << "\n";
+    if (r.status == "diverged") return 3;
+    if (r.status == "interrupted") return 130;
+  } catch (const std::exception& e) {
+    std::cerr << "sph: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+//
+// Cell-linked neighbour search. Material particles are sorted by cell (the
+// caller permutes its arrays with the returned order); boundary ("extra")
+// particles are binned by index. The pair lists are half lists for
+// material-material pairs (j > i) and full lists of boundary neighbours, kept
+// per thread for a static partition of the material particles, so that the
+// pair loops of every stage run without locks and in a fixed order.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace sph {
+
+struct CellGrid {
+  double lo[3] = {0, 0, 0};
+  double cell = 1, inv_cell = 1;
+  int dims[3] = {1, 1, 1};
+  long ncell = 1;
+
+  // Grid covering [lo_in - pad, hi_in + pad] with cells of size `cell_size`.
+  void setup(const double* lo_in, const double* hi_in, double cell_size, double pad) {
+    cell = cell_size;
+    inv_cell = 1.0 / cell_size;
+    ncell = 1;
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = lo_in[d] - pad;
+      dims[d] = static_cast<int>(std::floor((hi_in[d] + pad - lo[d]) * inv_cell)) + 1;
+      dims[d] = std::max(dims[d], 1);
+      ncell *= dims[d];
+    }
+  }
+  // Cell coordinates; false when outside the grid.
+  bool coords(const double* p, int* c) const {
+    for (int d = 0; d < 3; ++d) {
+      const double f = (p[d] - lo[d]) * inv_cell;
+      if (!(f >= 0.0)) return false;
+      c[d] = static_cast<int>(f);
+      if (c[d] >= dims[d]) return false;
+    }
+    return true;
+  }
+  long index(const int* c) const {
+    return (static_cast<long>(c[2]) * dims[1] + c[1]) * dims[0] + c[0];
+  }
+};
+
+// Per-thread neighbour lists. For material particle i (in thread t's range):
+//   begin[i] .. begin[i] + n_mat[i]            material j > i
+//   ... + n_mirror[i]                          mirror extras (ghosts, images)
+//   ... + n_wall[i]                            wall extras
+// stored in lists[t].
+struct PairLists {
+  std::vector<std::vector<int>> lists;  // per thread
+  std::vector<long> begin;
+  std::vector<int> n_mat, n_mirror, n_wall;
+  std::vector<long> range;  // thread t handles [range[t], range[t+1])
+  long total_pairs() const {
+    long s = 0;
+    for (std::size_t i = 0; i < n_mat.size(); ++i) s += n_mat[i] + n_mirror[i] + n_wall[i];
+    return s;
+  }
+};
+
+}  // namespace sph

@@ -1,0 +1,274 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+#include "sph/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include "common/output.hpp"
+#include "common/progress.hpp"
+
+namespace sph {
+
+SolverParams solver_params(const collapse::Case& c, int threads) {
+  const collapse::SphParams& s = c.sph;
+  SolverParams p;
+  p.kernel = s.kernel == collapse::Kernel::wendland_c2 ? KernelKind::wendland_c2 : KernelKind::cubic_spline;
+  p.dx = s.dx;
+  p.h = s.h;
+  p.rho0 = s.density;
+  p.mass = s.particle_mass;
+  p.K = s.bulk_modulus;
+  p.G = s.shear_modulus;
+  p.alpha_phi = s.alpha_phi;
+  p.k_c = s.k_c;
+  p.sin_psi = std::sin(s.dilatancy_angle * M_PI / 180.0);
+  p.plastic = true;
+  p.tension_treatment = s.tension_treatment;
+  p.av_alpha = s.av_alpha;
+  p.av_beta = s.av_beta;
+  p.sound_speed = s.sound_speed;
+  p.cfl = s.cfl;
+  p.gravity = c.gravity;
+  p.base = s.base == collapse::SlipCondition::free_slip ? GhostBoundary::Base::free_slip
+                                                       : GhostBoundary::Base::no_slip;
+  p.wall = c.wall.kind == collapse::WallKind::expanding_cylinder;
+  p.wall_free_slip = s.wall_slip == collapse::SlipCondition::free_slip;
+  p.t_max_expected = c.run.t_max;
+  p.threads = threads;
+  DynamicBoundaryCrespo2007::Params& w = p.wall_params;
+  w.r_i = c.geometry.r_i;
+  w.speed = c.wall.speed;
+  w.dx = s.dx;
+  w.layers = s.wall_layers;
+  const double reach = 2.0 * s.h + p.skin_over_h * s.h;
+  w.z_min = -std::ceil(reach / s.dx) * s.dx;
+  w.z_max = c.wall.height;
+  w.rho0 = s.density;
+  w.K = s.bulk_modulus;
+  w.K0 = 1.0 - std::sin(s.friction_angle * M_PI / 180.0);
+  w.gravity = c.gravity;
+  w.h_i = c.geometry.h_i;
+  return p;
+}
+
+void initial_state(const collapse::Case& c, std::vector<double>& pos, std::vector<double>& sig) {
+  const auto pts = collapse::sph_lattice(c.geometry.r_i, c.geometry.h_i, c.sph.dx);
+  const double K0 = 1.0 - std::sin(c.sph.friction_angle * M_PI / 180.0);
+  pos.resize(3 * pts.size());
+  sig.assign(6 * pts.size(), 0.0);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    pos[3 * i] = pts[i].x;
+    pos[3 * i + 1] = pts[i].y;
+    pos[3 * i + 2] = pts[i].z;
+    const double szz = -c.sph.density * c.gravity * (c.geometry.h_i - pts[i].z);
+    sig[6 * i + 0] = K0 * szz;
+    sig[6 * i + 1] = K0 * szz;
+    sig[6 * i + 2] = szz;
+  }
+}
+
+std::string checkpoint_path(const std::string& output) { return output + ".ckpt"; }
+
+namespace {
+
+const char kRunMagic[8] = {'S', 'P', 'H', 'R', 'U', 'N', '0', '1'};
+
+struct RunCounters {
+  long next_out = 1;  // index of the next output
+  uint64_t rows = 0;
+  int64_t frames = 0;
+  double t_f = -1;    // first time the deposit was found settled
+};
+
+void write_checkpoint(const std::string& path, const RunCounters& rc, const Solver& s) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+    os.write(kRunMagic, 8);
+    os.write(reinterpret_cast<const char*>(&rc), sizeof(rc));
+    s.save(os);
+    if (!os) throw std::runtime_error("cannot write checkpoint " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot rename checkpoint to " + path);
+}
+
+void read_checkpoint(const std::string& path, RunCounters& rc, Solver& s) {
+  std::ifstream is(path, std::ios::binary);
+  if (!is) throw std::runtime_error("cannot resume: no checkpoint " + path);
+  char magic[8];
+  is.read(magic, 8);
+  if (!is || std::string(magic, 8) != std::string(kRunMagic, 8))
+    throw std::runtime_error("cannot resume: " + path + " is not an SPH run checkpoint");
+  is.read(reinterpret_cast<char*>(&rc), sizeof(rc));
+  s.load(is);
+}
+
+}  // namespace
+
+RunResult run_case(const collapse::Case& c, const RunOptions& opt) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+  RunResult res;
+  Solver solver(solver_params(c, opt.threads));
+  {
+    std::vector<double> pos, sig;
+    initial_state(c, pos, sig);
+    solver.set_particles(pos, {}, sig);
+  }
+  res.particles = static_cast<long>(solver.size());
+  const double E_pi = c.sph.potential_energy;
+  const double interval = c.run.output_interval;
+  const double t_max = c.run.t_max;
+  const long n_outputs_max = static_cast<long>(std::ceil(t_max / interval - 1e-9));
+  const std::string ckpt = checkpoint_path(opt.output);
+  const std::vector<std::string> unavailable = {"rotational_energy", "dissipated_rotational_resistance"};
+  // extras: cumulative count of safety-net corrections, neighbour builds, max speed
+  const std::vector<std::string> extras = {"constraint_corrections", "neighbour_builds", "max_speed"};
+
+  RunCounters rc;
+  std::unique_ptr<collapse::OutputWriter> out;
+  std::vector<double> fpos, fvel, frho, fsig, feps;
+
+  auto write_row = [&] {
+    const Energies e = solver.energies();
+    collapse::SeriesRow row;
+    row.time = solver.time();
+    row.potential_energy = e.potential;
+    row.kinetic_energy = e.kinetic;
+    row.elastic_energy = e.elastic;
+    row.dissipated_friction = solver.dissipated_plastic();
+    row.dissipated_damping = solver.dissipated_viscosity();
+    row.wall_work = solver.wall_work();
+    row.wall_radius = solver.wall_radius();
+    out->append_series(row, {static_cast<double>(solver.corrections()),
+                             static_cast<double>(solver.neighbour_builds()), solver.max_speed()});
+    ++rc.rows;
+    out->update_progress(solver.steps(), res.particles, elapsed());
+    return e;
+  };
+  auto write_frame = [&] {
+    solver.gather(solver.position(), 3, fpos);
+    solver.gather(solver.velocity(), 3, fvel);
+    solver.gather(solver.density(), 1, frho);
+    solver.gather(solver.stress(), 6, fsig);
+    solver.gather(solver.plastic_strain(), 1, feps);
+    std::vector<collapse::FrameField> fields = {
+        {"density", 1, frho.data()}, {"stress", 6, fsig.data()}, {"plastic_strain", 1, feps.data()}};
+    out->write_frame(solver.time(), solver.steps(), solver.size(), fpos.data(), fvel.data(), fields);
+    ++rc.frames;
+  };
+  auto settled_now = [&](const Energies& e) {
+    return solver.time() >= c.run.settle_min_time && e.kinetic < c.run.settle_ke_fraction * E_pi &&
+           solver.wall_clearance() > 0.0;
+  };
+
+  bool last_output_had_frame = false;
+  if (opt.resume) {
+    read_checkpoint(ckpt, rc, solver);
+    out = collapse::OutputWriter::reopen(opt.output, rc.rows, static_cast<int>(rc.frames));
+  } else {
+    out = std::make_unique<collapse::OutputWriter>(opt.output, "sph", c, unavailable, extras);
+    const Energies e = write_row();
+    write_frame();
+    last_output_had_frame = true;
+    if (settled_now(e)) rc.t_f = 0.0;
+  }
+  collapse::install_interrupt_handlers();
+  collapse::Progress progress("sph " + c.name, t_max);
+
+  std::string status = "completed", message;
+  bool settled = false;
+  while (true) {
+    if (rc.next_out > n_outputs_max) break;
+    const double target = std::min(rc.next_out * interval, t_max);
+    double dt = solver.stable_dt();
+    bool at_output = false;
+    if (solver.time() + dt >= target - 1e-9 * dt) {
+      dt = target - solver.time();
+      at_output = true;
+    }
+    if (!(dt > 0.0)) {  // already there (round-off)
+      dt = 0.0;
+      at_output = true;
+    }
+    if (dt > 0.0 && !solver.step(dt)) {
+      status = "diverged";
+      message = solver.divergence().message;
+      std::cerr << "\nsph: " << message << "\n";
+      break;
+    }
+    if (opt.progress) progress.update(solver.time(), solver.steps());
+    if (at_output) {
+      const long k = rc.next_out++;
+      const Energies e = write_row();
+      last_output_had_frame = false;
+      const bool final_time = rc.next_out > n_outputs_max;
+      if (e.kinetic > 10.0 * E_pi || !std::isfinite(e.kinetic)) {
+        status = "diverged";
+        message = "diverged at step " + std::to_string(solver.steps()) + " (t = " +
+                  std::to_string(solver.time()) + " s): kinetic energy " + std::to_string(e.kinetic) +
+                  " J exceeds 10 E_pi = " + std::to_string(10.0 * E_pi) + " J (runaway energy)";
+        std::cerr << "\nsph: " << message << "\n";
+        break;
+      }
+      const bool now_settled = settled_now(e);
+      if (now_settled && rc.t_f < 0) rc.t_f = solver.time();
+      if (!now_settled && c.run.end == collapse::EndCondition::time) rc.t_f = -1;  // must stay settled
+      const bool stop = final_time || (now_settled && c.run.end == collapse::EndCondition::settled);
+      if (k % c.run.frame_every == 0 || stop) {
+        write_frame();
+        last_output_had_frame = true;
+      }
+      if (now_settled && stop) settled = true;
+      if (stop) break;
+      if (c.run.checkpoint_every > 0 && k % c.run.checkpoint_every == 0) {
+        write_checkpoint(ckpt, rc, solver);
+        solver.request_rebuild();
+      }
+    }
+    if (collapse::interrupt_requested() || (opt.max_steps >= 0 && solver.steps() >= opt.max_steps)) {
+      status = "interrupted";
+      message = collapse::interrupt_requested() ? "interrupted by signal"
+                                                : "step limit " + std::to_string(opt.max_steps) + " reached";
+      break;
+    }
+  }
+  (void)last_output_had_frame;
+  if (opt.progress) progress.finish(solver.time(), solver.steps());
+  if (status == "completed") {
+    const double t_f = settled ? solver.time() : (rc.t_f >= 0 ? rc.t_f : solver.time());
+    out->set_attribute("t_f", t_f);
+    out->set_attribute("settled", (settled || rc.t_f >= 0) ? 1.0 : 0.0);
+    res.t_f = t_f;
+    res.settled = settled || rc.t_f >= 0;
+    out->update_progress(solver.steps(), res.particles, elapsed());
+    out->set_status(collapse::RunStatus::completed, message);
+  } else if (status == "diverged") {
+    out->update_progress(solver.steps(), res.particles, elapsed());
+    out->set_status(collapse::RunStatus::diverged, message);
+  } else {
+    // resumable: the checkpoint holds the state reached (rows and frames
+    // written so far are kept).
+    write_checkpoint(ckpt, rc, solver);
+    out->update_progress(solver.steps(), res.particles, elapsed());
+    out->set_status(collapse::RunStatus::interrupted, message);
+  }
+  res.status = status;
+  res.message = message;
+  res.t_end = solver.time();
+  res.steps = solver.steps();
+  res.wall_seconds = elapsed();
+  res.pairs = solver.pairs_processed();
+  return res;
+}
+
+}  // namespace sph

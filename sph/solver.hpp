@@ -1,0 +1,182 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+//
+// The SPH core: state of the material particles, boundary particles, pair
+// search and the second-order predictor-corrector (midpoint) step.
+//
+//   continuity  d rho_i/dt = sum_j m_j (v_i - v_j) . grad_i W_ij          (seed Eq. 1)
+//   momentum    d v_i/dt   = sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I) grad_i W_ij + g
+//                                                                          (seed Eq. 2)
+//   stress      Drucker-Prager, Bui et al. 2008 (drucker_prager_Bui2008.hpp) (seed Eq. 3)
+//   Pi_ij       Monaghan: (-alpha c mu_ij + beta mu_ij^2) / rho_ij when v_ij . x_ij < 0,
+//               mu_ij = h v_ij . x_ij / (r^2 + 0.01 h^2)
+//
+// Features that are off cost nothing in the pair loops: the pair loop and
+// the particle update are templates on the kernel, artificial viscosity,
+// wall, wall slip, plasticity and tension treatment, and the instance is
+// chosen once, when the solver is set up.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "sph/drucker_prager_Bui2008.hpp"
+#include "sph/dynamic_boundary_Crespo2007.hpp"
+#include "sph/ghost_boundary.hpp"
+#include "sph/neighbour_search.hpp"
+
+namespace sph {
+
+enum class KernelKind { cubic_spline, wendland_c2 };
+
+struct SolverParams {
+  KernelKind kernel = KernelKind::cubic_spline;
+  double dx = 0, h = 0;
+  double rho0 = 0, mass = 0;
+  double K = 0, G = 0;
+  double alpha_phi = 0, k_c = 0, sin_psi = 0;
+  bool plastic = true, tension_treatment = true;
+  double av_alpha = 0.1, av_beta = 0.0;
+  double sound_speed = 0;  // c in the time step and the artificial viscosity
+  double cfl = 0.2;
+  double gravity = 9.81;
+  GhostBoundary::Base base = GhostBoundary::Base::no_slip;
+  bool periodic_x = false, periodic_y = false;  // box [0, L) (tests)
+  double Lx = 0, Ly = 0;
+  bool wall = false;
+  DynamicBoundaryCrespo2007::Params wall_params;
+  bool wall_free_slip = true;
+  double t_max_expected = 0;  // to reserve wall capacity
+  int threads = 1;
+  double skin_over_h = 0.1;
+};
+
+struct Energies {
+  double kinetic = 0, potential = 0, elastic = 0;
+};
+
+struct Diverged {
+  bool diverged = false;
+  std::string message;
+};
+
+class Solver {
+ public:
+  explicit Solver(const SolverParams& p);
+  ~Solver();
+
+  // Sets the material particles (positions n x 3; velocities may be empty
+  // = at rest; stresses n x 6). Densities start at rho0.
+  void set_particles(const std::vector<double>& pos, const std::vector<double>& vel,
+                     const std::vector<double>& sig);
+
+  // The stable step for the current state: cfl h / (c + |v|max).
+  double stable_dt() const;
+  // Advances one step of length dt. Returns false when the state diverged
+  // (see divergence()).
+  bool step(double dt);
+
+  double time() const { return t_; }
+  long steps() const { return step_; }
+  std::size_t size() const { return n_; }
+  const SolverParams& params() const { return p_; }
+
+  // Current state (in the solver's internal order; id() maps to the
+  // original particle index).
+  const std::vector<double>& position() const { return pos_; }
+  const std::vector<double>& velocity() const { return vel_; }
+  const std::vector<double>& density() const { return rho_; }
+  const std::vector<double>& stress() const { return sig_; }
+  const std::vector<double>& plastic_strain() const { return eps_p_; }
+  const std::vector<long>& id() const { return id_; }
+  // Fills out (n x comps) in original particle order.
+  void gather(const std::vector<double>& field, int comps, std::vector<double>& out) const;
+
+  Energies energies() const;
+  double max_speed() const;
+  // Cumulative tallies.
+  double dissipated_plastic() const { return e_plastic_; }
+  double dissipated_viscosity() const { return e_av_; }
+  double wall_work() const { return e_wall_; }
+  double wall_radius() const;
+  // Smallest distance from a material particle to the innermost wall
+  // particles minus the kernel support (negative: material within the
+  // wall's kernel support). +inf without wall.
+  double wall_clearance() const;
+  const Diverged& divergence() const { return div_; }
+  long pairs_processed() const { return pairs_processed_; }
+  long neighbour_builds() const { return builds_; }
+  // Positions put back above the base or inside the wall (safety net).
+  long corrections() const { return corrections_; }
+  double support() const { return support_; }
+  // Forces a neighbour rebuild before the next step (after a checkpoint, so
+  // that a resumed run follows exactly the same path).
+  void request_rebuild() { need_rebuild_ = true; }
+
+  // Exact binary state (checkpoints).
+  void save(std::ostream& os) const;
+  void load(std::istream& is);
+
+  struct Impl;
+
+ private:
+  void rebuild();
+  void refresh_extras(double t, bool half);
+  void rates(bool half);
+  void update(double dt, bool predictor);
+  bool check_state();
+
+  SolverParams p_;
+  DruckerPragerBui2008 dp_;
+  GhostBoundary ghosts_;
+  DynamicBoundaryCrespo2007 wall_;
+  double support_ = 0, cutoff_ = 0;
+  int threads_ = 1;
+
+  std::size_t n_ = 0;
+  double t_ = 0;
+  long step_ = 0;
+  // material state (n), half-step state
+  std::vector<double> pos_, vel_, rho_, sig_, eps_p_;
+  std::vector<long> id_;
+  std::vector<double> pos_h_, vel_h_, rho_h_, sig_h_;
+  std::vector<double> ref_pos_;  // positions at the last neighbour build
+  double ref_wall_radius_ = 0;
+  bool need_rebuild_ = true;
+  // rates (reduced) and per-thread accumulators
+  std::vector<double> acc_, drho_, L_, lambda_dot_;
+  std::vector<std::vector<double>> tacc_, tdrho_, tL_, twdrho_;
+  std::vector<double> wdrho_;
+  std::vector<double> sr2_, inv_rho_;  // sigma/rho^2, 1/rho of the stage
+  // extras: mirror [0, nm), wall [nm, nm + nw)
+  std::vector<int> msrc_;
+  std::vector<uint8_t> mxf_;
+  std::vector<double> epos_, evel_, erho_, esig_, esr2_, einv_rho_, enorm_, wsr2_;
+  std::size_t nm_ = 0, nw_ = 0;
+  // neighbour search
+  CellGrid grid_;
+  std::vector<long> cstart_, ecstart_;
+  std::vector<int> cell_of_, ecell_of_, order_, eorder_;
+  std::vector<double> scratch_;
+  std::vector<long> scratch_id_;
+  PairLists pl_;
+  // tallies
+  double e_plastic_ = 0, e_av_ = 0, e_wall_ = 0;
+  double stage_av_power_ = 0, stage_wall_power_ = 0;
+  std::vector<double> tpower_;  // per thread: av, wall
+  Diverged div_;
+  long pairs_processed_ = 0, builds_ = 0, corrections_ = 0;
+
+  using RatesFn = void (*)(Solver&, bool);
+  using UpdateFn = void (*)(Solver&, double, bool);
+  RatesFn rates_fn_ = nullptr;
+  UpdateFn update_fn_ = nullptr;
+  template <class Kern, bool AV, bool Wall, bool FreeSlip>
+  friend struct RatesKernel;
+  template <bool Plastic, bool Tension>
+  friend struct UpdateKernel;
+  friend struct Dispatch;
+};
+
+}  // namespace sph
