@@ -144,8 +144,14 @@ def _side_view(ax, path, solver, which, title):
 
 
 def fig_side(results_dir, case, a, fname, loaded):
-    fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True, sharey=True, squeeze=False)
-    xmax, zmax = 1.5, 0.5
+    xmax, zmax = 1.5, 1.1 * a
+    for solver in SOLVERS:
+        m = loaded.get((solver, case)) if case else None
+        if m is not None and _finite(m["rf_over_ri"]):
+            xmax = max(xmax, 1.15 * m["rf_over_ri"])
+    panel_h = 4.6 * zmax / (2 * xmax) + 0.7
+    fig, axes = plt.subplots(2, 2, figsize=(10, 2 * panel_h + 0.8), sharex=True, sharey=True,
+                             squeeze=False)
     for j, solver in enumerate(SOLVERS):
         m = loaded.get((solver, case)) if case else None
         final = -1
@@ -162,9 +168,6 @@ def fig_side(results_dir, case, a, fname, loaded):
             t = _side_view(ax, m["path"], solver, which, "")
             tn = t / m["t_f"] if _finite(t, m["t_f"]) and m["t_f"] > 0 else math.nan
             ax.set_title(f"{LABEL[solver]} {lab}, t_n = {_fmt(tn, 3)}", fontsize=9)
-            if _finite(m["rf_over_ri"]):
-                xmax = max(xmax, 1.15 * m["rf_over_ri"])
-            zmax = max(zmax, 1.1 * m["h_i"] / m["r_i"])
             if i == 1 and m.get("profile_final") is not None:
                 p = m["profile_final"]
                 rr = np.concatenate([-p.r[::-1], p.r]) / m["r_i"]

@@ -65,6 +65,7 @@ COLUMN_FACTOR = 2.0              # column side c = COLUMN_FACTOR * s
 RING_FACTOR = 0.5                # ring width = RING_FACTOR * c
 MIN_COUNT = 2                    # particles a column needs to count as deposit
 TOP_RANK = 2                     # H = TOP_RANK-th highest top of a column
+MAX_COLUMNS = 2000               # particles beyond 2000 columns from the axis are ignored
 BOUNDARY_FIELDS = ("boundary", "is_boundary", "wall")  # optional flags of wall particles
 
 
@@ -172,6 +173,12 @@ def surface_profile(x, y, top, size, column_factor=COLUMN_FACTOR,
     c = column_factor * size
     if len(x) == 0:
         return SurfaceProfile(np.zeros(0), np.zeros(0), size, c, np.zeros((0, 0)))
+    # particles flung far away are strays; keep the grid bounded
+    far = (np.abs(x) > MAX_COLUMNS * c) | (np.abs(y) > MAX_COLUMNS * c)
+    if far.any():
+        x, y, top = x[~far], y[~far], top[~far]
+        if len(x) == 0:
+            return SurfaceProfile(np.zeros(0), np.zeros(0), size, c, np.zeros((0, 0)))
     ix = np.rint(x / c).astype(np.int64)
     iy = np.rint(y / c).astype(np.int64)
     m = int(max(np.abs(ix).max(), np.abs(iy).max())) + 2

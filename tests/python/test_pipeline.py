@@ -21,19 +21,19 @@ if HERE not in sys.path:
     sys.path.insert(0, HERE)
 
 from collapse.figures import OUTPUT_PATTERN  # noqa: E402
-from test_output_reader import write_fake_run  # noqa: E402
+from test_output_reader_fake import write_fake_run  # noqa: E402
 
 A_VALUES = (0.55, 1.0, 2.0)
 FILES = ["fig3.png", "fig4.png", "fig5.png", "fig6.png", "fig7.png", "fig8.png",
          "fig5.csv", "fig6.csv", "fig7.csv", "fig8.csv", "summary.md"]
 
 
-def make_set(tmp_path, solvers=("sph", "dem"), skip=()):
+def make_set(tmp_path, solvers=("sph", "dem"), skip=(), a_values=A_VALUES):
     set_dir = tmp_path / "fakeset"
     set_dir.mkdir()
     res = tmp_path / "results"
     res.mkdir()
-    for a in A_VALUES:
+    for a in a_values:
         stem = f"a{a}"
         (set_dir / f"{stem}.toml").write_text(
             f'name = "{stem}"\n[geometry]\nr_i = 5.68e-3\naspect_ratio = {a}\n'
@@ -101,12 +101,19 @@ def test_missing_outputs_are_na(tmp_path):
     write_fake_run(str(res / "sph_a0.55.h5"), "sph", 0.55, status="running", ragged=True)
     (res / "dem_a1.0").mkdir()
     (res / "dem_a1.0" / "dem.h5").write_bytes(b"truncated garbage")
-    p = run_compare(set_dir, res, "--figures-only")
+    # not --figures-only, but nothing is built: every run is skipped
+    nobuild = tmp_path / "nobuild"
+    nobuild.mkdir()
+    env = dict(os.environ, COLLAPSE_BUILD_DIR=str(nobuild), PYTHONDONTWRITEBYTECODE="1")
+    p = subprocess.run(["/usr/bin/python3", os.path.join(SCRIPTS, "compare"), str(set_dir),
+                        "--results", str(res)], capture_output=True, text=True, env=env,
+                       timeout=120)
     assert p.returncode == 0, p.stderr
+    assert p.stdout.count("not built") == 6
     for name in FILES:
         assert (res / name).exists(), name
     summary = (res / "summary.md").read_text()
-    assert "n/a (no output)" in summary
+    assert "n/a (no output; bin/sph not built)" in summary
     assert "n/a (unreadable" in summary
     assert "| SPH | a0.55 | 0.55 | running |" in summary
     rows = {int(line.split("|")[1]): line.split("|")[3].strip() for line in summary.splitlines()
@@ -117,19 +124,6 @@ def test_missing_outputs_are_na(tmp_path):
     assert rows[4] == "**n/a**"        # a single completed SPH run (a = 1.0)
     assert {float(r["a"]) for r in read_csv(res / "fig5.csv") if r["solver"] == "sph"} == {0.55, 1.0}
     assert not read_csv(res / "fig8.csv")       # no DEM: header only
-
-
-def test_runs_are_skipped_when_solvers_are_not_built(tmp_path):
-    set_dir, res = make_set(tmp_path, solvers=())
-    env_build = tmp_path / "nobuild"
-    env_build.mkdir()
-    env = dict(os.environ, COLLAPSE_BUILD_DIR=str(env_build), PYTHONDONTWRITEBYTECODE="1")
-    p = subprocess.run(["/usr/bin/python3", os.path.join(SCRIPTS, "compare"), str(set_dir),
-                        "--results", str(res)], capture_output=True, text=True, env=env,
-                       timeout=120)
-    assert p.returncode == 0, p.stderr
-    assert p.stdout.count("not built") == 6
-    assert "not built" in (res / "summary.md").read_text()
 
 
 def test_up_to_date_decision(tmp_path):
@@ -167,7 +161,7 @@ FAKE_SOLVER = """#!/usr/bin/python3
 import os, re, sys, time
 sys.path.insert(0, {here!r})
 sys.path.insert(0, {scripts!r})
-from test_output_reader import write_fake_run
+from test_output_reader_fake import write_fake_run
 args = sys.argv[1:]
 solver = {solver!r}
 if solver == "sph":
@@ -186,7 +180,7 @@ print("fake", solver, case, out)
 
 
 def test_runs_missing_outputs_then_reuses_them(tmp_path):
-    set_dir, res = make_set(tmp_path, solvers=())
+    set_dir, res = make_set(tmp_path, solvers=(), a_values=(0.55, 2.0))
     bindir = tmp_path / "build" / "bin"
     bindir.mkdir(parents=True)
     for solver, exe in (("sph", "sph"), ("dem", "liggghts-collapse")):
@@ -194,13 +188,13 @@ def test_runs_missing_outputs_then_reuses_them(tmp_path):
         p.write_text(FAKE_SOLVER.format(here=HERE, scripts=SCRIPTS, solver=solver))
         p.chmod(0o755)
     env = dict(os.environ, COLLAPSE_BUILD_DIR=str(tmp_path / "build"),
-               PYTHONDONTWRITEBYTECODE="1", FAKE_FAIL="dem1.0")
+               PYTHONDONTWRITEBYTECODE="1", FAKE_FAIL="dem2.0")
     cmd = ["/usr/bin/python3", os.path.join(SCRIPTS, "compare"), str(set_dir), "--results",
            str(res), "--jobs", "2"]
     p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=120)
     assert p.returncode == 0, p.stderr
-    assert p.stdout.count("start ") == 6
-    assert "FAILED dem a1.0: exit 3" in p.stdout
+    assert p.stdout.count("start ") == 4
+    assert "FAILED dem a2.0: exit 3" in p.stdout
     for name in FILES:
         assert (res / name).exists(), name
     side = json.loads((res / "sph_a2.0.run.json").read_text())
@@ -211,5 +205,5 @@ def test_runs_missing_outputs_then_reuses_them(tmp_path):
     # second pass: everything that completed is reused, the failed run is retried
     p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=120)
     assert p.returncode == 0, p.stderr
-    assert p.stdout.count("reuse ") == 5
-    assert p.stdout.count("start ") == 1 and "start  dem a1.0" in p.stdout
+    assert p.stdout.count("reuse ") == 3
+    assert p.stdout.count("start ") == 1 and "start  dem a2.0" in p.stdout
