@@ -101,7 +101,13 @@ struct Instance {
     char** a = argv.data();
     lmp = new LAMMPS_NS::LAMMPS(argc, a, MPI_COMM_WORLD);
     collapse::register_liggghts_styles(lmp);
-    for (auto& kv : vars) cmd("variable " + kv.first + " string " + kv.second);
+    // a variable given on the command line (-var NAME VALUE) overrides the case
+    std::vector<std::string> user_vars;
+    for (size_t i = 1; i + 1 < user_args.size(); ++i)
+      if (!strcmp(user_args[i], "-var") || !strcmp(user_args[i], "-v")) user_vars.push_back(user_args[i + 1]);
+    for (auto& kv : vars)
+      if (std::find(user_vars.begin(), user_vars.end(), kv.first) == user_vars.end())
+        cmd("variable " + kv.first + " string " + kv.second);
   }
   ~Instance() { delete lmp; }
   void cmd(const std::string& c) { lmp->input->one(c.c_str()); }

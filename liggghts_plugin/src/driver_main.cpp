@@ -41,12 +41,22 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "-scripts") == 0 && i + 1 < argc) scripts_dir = argv[++i];
     else pass.push_back(argv[i]);
   }
+  // `-screen none` leaves LIGGGHTS' screen pointer NULL, and some stock
+  // styles (fix insert/pack via Region::reset_random) print to it
+  // unconditionally: send the screen to /dev/null instead (same effect).
+  static char devnull[] = "/dev/null";
+  for (size_t i = 1; i + 1 < pass.size(); ++i)
+    if ((!std::strcmp(pass[i], "-screen") || !std::strcmp(pass[i], "-sc")) &&
+        !std::strcmp(pass[i + 1], "none"))
+      pass[i + 1] = devnull;
 
   int rc = 0;
   if (!case_path.empty()) {
     rc = collapse::dem::run_case(case_path, out_dir, scripts_dir, pass);
   } else {
-    LAMMPS_NS::LAMMPS* lmp = new LAMMPS_NS::LAMMPS(argc, argv, MPI_COMM_WORLD);
+    int pargc = static_cast<int>(pass.size());
+    char** pargv = pass.data();
+    LAMMPS_NS::LAMMPS* lmp = new LAMMPS_NS::LAMMPS(pargc, pargv, MPI_COMM_WORLD);
     collapse::register_liggghts_styles(lmp);
     lmp->input->file();
     delete lmp;
