@@ -99,7 +99,13 @@ struct Instance {
     for (auto& s : store) argv.push_back(const_cast<char*>(s.c_str()));
     int argc = static_cast<int>(argv.size());
     char** a = argv.data();
+    // A second LAMMPS instance in one process makes libliggghts re-register
+    // its contact-model factories, which prints hundreds of harmless
+    // "Style collision" lines on std::cerr: silence std::cerr meanwhile.
+    std::ostringstream sink;
+    std::streambuf* old = std::cerr.rdbuf(sink.rdbuf());
     lmp = new LAMMPS_NS::LAMMPS(argc, a, MPI_COMM_WORLD);
+    std::cerr.rdbuf(old);
     collapse::register_liggghts_styles(lmp);
     // a variable given on the command line (-var NAME VALUE) overrides the case
     std::vector<std::string> user_vars;
