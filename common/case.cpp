@@ -522,7 +522,10 @@ Case resolve(Flat f, const std::string& top_file) {
                            ", above the quasi-static limit 1e-3: the collapse will not be quasi-static");
     }
   } else {
-    if (hs || hq)
+    // Only a speed given in the case file itself is worth a warning (a base
+    // file's speed is overridden on purpose by kind = none/removed).
+    auto own = [&](const char* k) { return has(f, k) && f.at(k).file == top_file; };
+    if (own("wall.speed") || own("wall.quasi_static_number"))
       c.warnings.push_back("wall.kind = \"" + kind + "\": the wall speed given is ignored");
     c.wall.speed = 0;
     c.wall.quasi_static_number = 0;

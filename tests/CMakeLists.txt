@@ -14,6 +14,9 @@ foreach(t ${PY_TESTS})
   set_tests_properties(py.${n} PROPERTIES
     ENVIRONMENT "COLLAPSE_BUILD_DIR=${CMAKE_BINARY_DIR};COLLAPSE_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/scripts;PYTHONDONTWRITEBYTECODE=1"
     LABELS python)
+  if(n MATCHES "^test_stability")
+    set_tests_properties(py.${n} PROPERTIES LABELS "python;stability" TIMEOUT 1200)
+  endif()
 endforeach()
 
 foreach(half dem sph)

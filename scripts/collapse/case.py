@@ -25,7 +25,7 @@ import tomllib
 from pathlib import Path
 
 __all__ = ["CaseError", "load_case", "load_schema", "sph_lattice_count",
-           "drucker_prager_constants", "schema_markdown", "SCHEMA_PATH"]
+           "drucker_prager_constants", "schema_markdown", "case_toml", "SCHEMA_PATH"]
 
 SCHEMA_PATH = Path(__file__).resolve().parents[2] / "common" / "case_schema.toml"
 
@@ -194,7 +194,7 @@ def _check_and_store(spec, v, file, line, out):
 
 def _read_into(path: Path, out: dict, stack: list, from_file: str, from_line: int, as_written: str = ""):
     specs, sections = load_schema()
-    file = str(path)
+    file = from_file if not stack else str(path)  # the top file as the user wrote it (as C++ does)
     if not path.is_file():
         if not stack:
             raise CaseError(f"{file}: cannot open case file (no such file)")
@@ -404,7 +404,8 @@ def _resolve(flat: dict, top_file: str) -> dict:
                             f"u_r d_p/(r_i sqrt(g h_i)) = {_fmt_number(qs)}, above the quasi-static limit 1e-3: "
                             "the collapse will not be quasi-static")
     else:
-        if hs or hq:
+        # Only a speed given in the case file itself is worth a warning.
+        if any(k in flat and flat[k][1] == top_file for k in ("wall.speed", "wall.quasi_static_number")):
             warnings.append(f'wall.kind = "{kind}": the wall speed given is ignored')
         speed, qs = 0.0, 0.0
     flat["wall.speed"] = (speed, "(derived)", 0)
@@ -504,6 +505,60 @@ def schema_markdown() -> str:
         doc = s.doc.replace("|", "\\|")
         rows.append(f"| `{full}` | {s.type} | {default} | {allowed} | {s.unit} | {doc} |")
     return "\n".join(rows) + "\n"
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        if math.isinf(v) or math.isnan(v):
+            raise ValueError("no inf/nan in a case")
+        r = repr(v)
+        return r if any(ch in r for ch in ".eE") else r + ".0"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    raise TypeError(f"cannot write {v!r} to a case file")
+
+
+def case_toml(resolved: dict, overrides: dict | None = None) -> str:
+    """A loadable case file from a resolved case, with `overrides` ({"sph.dx": 1e-3, ...}) applied.
+
+    Like the C++ Case::resolved_toml, only the key of each pair of
+    alternatives that determines the other is written (aspect_ratio, speed)
+    and the DEM step as its fraction, unless an override names the other:
+    overriding ``wall.quasi_static_number`` drops ``wall.speed``,
+    ``geometry.h_i`` drops ``aspect_ratio``, ``dem.dt`` drops nothing."""
+    specs, _ = load_schema()
+    overrides = dict(overrides or {})
+    for k in overrides:
+        if k not in specs:
+            raise CaseError(f"override: unknown key '{k}'{_did_you_mean(k)}")
+    skip = {"geometry.h_i", "wall.quasi_static_number", "dem.dt"}
+    if "geometry.h_i" in overrides:
+        skip |= {"geometry.aspect_ratio"}
+        skip.discard("geometry.h_i")
+    if "wall.quasi_static_number" in overrides:
+        skip |= {"wall.speed"}
+        skip.discard("wall.quasi_static_number")
+    if "dem.dt" in overrides:
+        skip.discard("dem.dt")
+    kind = overrides.get("wall.kind", resolved["wall"]["kind"])
+    if kind != "expanding_cylinder":
+        skip |= {"wall.speed", "wall.quasi_static_number"}
+    top, sections = [], {}
+    for full, spec in specs.items():
+        if full == "include" or full in skip:
+            continue
+        v = overrides[full] if full in overrides else (
+            resolved[spec.section][spec.key] if spec.section else resolved[full])
+        line = f"{spec.key} = {_toml_value(v)}"
+        (sections.setdefault(spec.section, []) if spec.section else top).append(line)
+    out = top + [""]
+    for sec, lines in sections.items():
+        out += [f"[{sec}]"] + lines + [""]
+    return "\n".join(out)
 
 
 if __name__ == "__main__":
