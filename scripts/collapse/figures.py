@@ -432,7 +432,10 @@ def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None):
             L.append(f"| {LABEL[solver]} | {case} | {a} | {m['status']} | {_fmt(m['particles'], 8)} | "
                      f"{_fmt(m['steps'], 10)} | {_hms(m['wall_clock_seconds'])} | {m['t_f_method']} | "
                      f"`{os.path.relpath(m['path'], results_dir)}` |")
-    L += ["", "## Metrics", ""]
+    L += ["", "## Metrics", "",
+          "Values marked * come from a run that did not complete (status running, "
+          "interrupted or diverged): the state it reached, not a final deposit. "
+          "Such runs are not used for the findings below.", ""]
     for case, a, _p in cases:
         L += [f"### {case} (a = {a})", "",
               "| metric | SPH | DEM | rel. diff | geometric 24 deg | geometric 30 deg | Lube 2004 |",
@@ -446,8 +449,11 @@ def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None):
             gv = [(_fmt(geo[th][gkey]) if gkey and geo else "") for th in REFERENCE_THETAS]
             lube = _fmt(float(M.lube_runout(a))) if key == "rf_over_ri" and a else ""
             rel = _rel(dv, sv)
-            L.append(f"| {label} | {_fmt(sv)} | {_fmt(dv)} | "
-                     f"{'n/a' if not _finite(rel) else f'{100 * rel:+.1f} %'} | {gv[0]} | {gv[1]} | {lube} |")
+            star = {n: ("*" if m is not None and m["status"] != "completed" and _finite(v) else "")
+                    for n, m, v in (("s", s, sv), ("d", d, dv))}
+            rs = "*" if star["s"] or star["d"] else ""
+            L.append(f"| {label} | {_fmt(sv)}{star['s']} | {_fmt(dv)}{star['d']} | "
+                     f"{'n/a' if not _finite(rel) else f'{100 * rel:+.1f} %{rs}'} | {gv[0]} | {gv[1]} | {lube} |")
         d = loaded.get(("dem", case))
         if d is not None and "share" in d:
             v = _interp_finite(1.0, d["share"]["t_n"], d["share"]["Ef_over_Ed"])
