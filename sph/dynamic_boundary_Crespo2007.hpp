@@ -9,7 +9,9 @@
 // through their material neighbours, and they push with the isotropic
 // pressure p = max(0, K (rho/rho0 - 1)). They start with the density that
 // carries the geostatic lateral stress K0 rho g (h_i - z), so that a column
-// in a fixed cylinder starts in equilibrium.
+// in a fixed cylinder starts close to equilibrium. (Giving them the
+// anisotropic at-rest state -diag(p, p, p/K0) was tried: the outermost
+// material particles, closest to the wall, then climb along it.)
 //
 // As the cylinder grows, each ring is refilled (ceil(2 pi R_l / dx)
 // particles), so that no gap wider than dx opens; the new particles take the
@@ -53,8 +55,7 @@ class DynamicBoundaryCrespo2007 {
 
   // Initial density for a level: carries the geostatic lateral stress.
   double initial_density(double z) const {
-    const double zc = std::max(z, 0.0);
-    const double p = zc < p_.h_i ? p_.K0 * p_.rho0 * p_.gravity * (p_.h_i - zc) : 0.0;
+    const double p = z < p_.h_i ? p_.K0 * p_.rho0 * p_.gravity * (p_.h_i - z) : 0.0;
     return p_.rho0 * (1.0 + p / p_.K);
   }
 
@@ -118,8 +119,9 @@ class DynamicBoundaryCrespo2007 {
     }
   }
 
-  // Isotropic pressure of a wall particle of density rho.
+  // Lateral pressure of a wall particle of density rho, and its vertical stress.
   double pressure(double rho) const { return std::max(0.0, p_.K * (rho / p_.rho0 - 1.0)); }
+  double vertical_over_lateral() const { return 1.0; }
 
   std::vector<double>& density() { return rho_; }
   std::vector<double>& density_half() { return rho_half_; }

@@ -8,6 +8,11 @@
 //              sigma_g = sigma;
 //   free slip: v_g = (vx, vy, -vz),
 //              sigma_g = sigma with sigma_xz, sigma_yz negated.
+// The ghost's vertical stress carries the lithostatic gradient across the
+// base, sigma_zz,g = sigma_zz - 2 rho g z (equilibrium extrapolation):
+// with a plain mirror the stress field is even about z = 0 and the first
+// layer receives only about half the support it needs, so it sinks and
+// over-compresses by about rho g dx.
 // Periodic images copy the state of their source, shifted by the box length.
 #pragma once
 
@@ -27,8 +32,9 @@ class GhostBoundary {
  public:
   enum class Base { none, no_slip, free_slip };
 
-  void setup(Base base, bool periodic_x, double Lx, bool periodic_y, double Ly) {
+  void setup(Base base, bool periodic_x, double Lx, bool periodic_y, double Ly, double gravity) {
     base_ = base;
+    gravity_ = gravity;
     px_ = periodic_x;
     py_ = periodic_y;
     Lx_ = Lx;
@@ -104,13 +110,14 @@ class GhostBoundary {
       }
       erho[k] = rho[s];
       for (int c = 0; c < 6; ++c) esig[6 * k + c] = t.ssign[c] * sig[6 * s + c];
+      if (t.psign[2] < 0) esig[6 * k + 2] -= 2.0 * rho[s] * gravity_ * pos[3 * s + 2];
     }
   }
 
  private:
   Base base_ = Base::none;
   bool px_ = false, py_ = false;
-  double Lx_ = 0, Ly_ = 0;
+  double Lx_ = 0, Ly_ = 0, gravity_ = 0;
   std::vector<MirrorTransform> table_;
 };
 

@@ -4,6 +4,7 @@
 // sph --check CASE.toml
 #include <cstdlib>
 #include <cstring>
+#include <unistd.h>
 #include <iostream>
 #include <string>
 
@@ -18,6 +19,14 @@ void usage(std::ostream& os) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The machine is often shared (2 cores, several jobs): OpenMP threads that
+  // spin at barriers then cost ten times their work. Unless the user chose a
+  // policy, run with passive waiting (libgomp reads it at start-up, so the
+  // program re-executes itself once with it set).
+  if (!std::getenv("OMP_WAIT_POLICY")) {
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    execv("/proc/self/exe", argv);  // returns only on failure: carry on
+  }
   std::string case_path, output;
   bool check = false;
   sph::RunOptions opt;

@@ -132,7 +132,7 @@ RunResult run_case(const collapse::Case& c, const RunOptions& opt) {
   const std::string ckpt = checkpoint_path(opt.output);
   const std::vector<std::string> unavailable = {"rotational_energy", "dissipated_rotational_resistance"};
   // extras: cumulative count of safety-net corrections, neighbour builds, max speed
-  const std::vector<std::string> extras = {"constraint_corrections", "neighbour_builds", "max_speed"};
+  const std::vector<std::string> extras = {"constraint_corrections", "neighbour_builds", "max_speed", "base_force"};
 
   RunCounters rc;
   std::unique_ptr<collapse::OutputWriter> out;
@@ -150,7 +150,8 @@ RunResult run_case(const collapse::Case& c, const RunOptions& opt) {
     row.wall_work = solver.wall_work();
     row.wall_radius = solver.wall_radius();
     out->append_series(row, {static_cast<double>(solver.corrections()),
-                             static_cast<double>(solver.neighbour_builds()), solver.max_speed()});
+                             static_cast<double>(solver.neighbour_builds()), solver.max_speed(),
+                             solver.base_force()});
     ++rc.rows;
     out->update_progress(solver.steps(), res.particles, elapsed());
     return e;

@@ -77,7 +77,7 @@ struct RatesKernel {
         wdrho = s.twdrho_[t].data();
         std::fill(wdrho, wdrho + nw, 0.0);
       }
-      double av_power = 0.0, wall_power = 0.0;
+      double av_power = 0.0, wall_power = 0.0, mirror_fz = 0.0;
 #pragma omp barrier
       const int* list = s.pl_.lists[t].data();
       const long* begin = s.pl_.begin.data();
@@ -163,7 +163,9 @@ struct RatesKernel {
           }
           ax += m * (sxx * gx + sxy * gy + sxz * gz);
           ay += m * (sxy * gx + syy * gy + syz * gz);
-          az += m * (sxz * gx + syz * gy + szz * gz);
+          const double fz = m * (sxz * gx + syz * gy + szz * gz);
+          az += fz;
+          mirror_fz += fz;
           dr += m * ug;
           const double cj = m * einv[j];
           l0 -= cj * ux * gx; l1 -= cj * ux * gy; l2 -= cj * ux * gz;
@@ -190,8 +192,8 @@ struct RatesKernel {
               uz = un * nz;
             }
             const double ug = ux * gx + uy * gy + uz * gz;
-            const double pj = wsr2[w];
-            double sxx = Txx + pj, syy = Tyy + pj, szz = Tzz + pj;
+            const double pj = wsr2[2 * w], pzj = wsr2[2 * w + 1];
+            double sxx = Txx + pj, syy = Tyy + pj, szz = Tzz + pzj;
             if constexpr (AV) {
               const double ur = ux * dx + uy * dy + uz * dz;
               if (ur < 0.0) {
@@ -227,8 +229,9 @@ struct RatesKernel {
         Li[3] += l3; Li[4] += l4; Li[5] += l5;
         Li[6] += l6; Li[7] += l7; Li[8] += l8;
       }
-      s.tpower_[2 * t] = av_power;
-      s.tpower_[2 * t + 1] = wall_power;
+      s.tpower_[3 * t] = av_power;
+      s.tpower_[3 * t + 1] = wall_power;
+      s.tpower_[3 * t + 2] = mirror_fz * m;
 #pragma omp barrier
       // reduce into thread 0's buffers, in thread order (deterministic)
       if (T > 1) {
@@ -256,11 +259,13 @@ struct RatesKernel {
         }
       }
     }
-    double avp = 0, wp = 0;
+    double avp = 0, wp = 0, fz = 0;
     for (int u = 0; u < T; ++u) {
-      avp += s.tpower_[2 * u];
-      wp += s.tpower_[2 * u + 1];
+      avp += s.tpower_[3 * u];
+      wp += s.tpower_[3 * u + 1];
+      fz += s.tpower_[3 * u + 2];
     }
+    s.mirror_force_z_ = fz;
     s.stage_av_power_ = avp;
     s.stage_wall_power_ = wp;
   }
@@ -437,7 +442,7 @@ Solver::Solver(const SolverParams& p) : p_(p) {
   support_ = 2.0 * p.h;
   cutoff_ = support_ + p.skin_over_h * p.h;
   threads_ = std::max(1, p.threads);
-  ghosts_.setup(p.base, p.periodic_x, p.Lx, p.periodic_y, p.Ly);
+  ghosts_.setup(p.base, p.periodic_x, p.Lx, p.periodic_y, p.Ly, p.gravity);
   if (p.wall) {
     const double r_max = p.wall_params.r_i + p.wall_params.speed * p.t_max_expected;
     wall_.setup(p.wall_params, std::min(r_max, 50.0 * p.wall_params.r_i + 1.0));
@@ -468,7 +473,7 @@ void Solver::set_particles(const std::vector<double>& pos, const std::vector<dou
   tacc_.assign(threads_, std::vector<double>(3 * n_));
   tdrho_.assign(threads_, std::vector<double>(n_));
   tL_.assign(threads_, std::vector<double>(9 * n_));
-  tpower_.assign(2 * threads_, 0.0);
+  tpower_.assign(3 * threads_, 0.0);
   cell_of_.resize(n_);
   order_.resize(n_);
   scratch_.reserve(std::max<std::size_t>(9 * n_, 64));
@@ -497,7 +502,7 @@ void Solver::set_particles(const std::vector<double>& pos, const std::vector<dou
   esr2_.reserve(6 * cap);
   einv_rho_.reserve(cap);
   enorm_.reserve(3 * cap_w);
-  wsr2_.reserve(cap_w);
+  wsr2_.reserve(2 * cap_w);
   ecell_of_.reserve(cap);
   eorder_.reserve(cap);
   twdrho_.assign(threads_, {});
@@ -563,11 +568,14 @@ void Solver::refresh_extras(double t, bool half) {
   if (p_.wall && nw_ > 0) {
     wall_.kinematics(t, epos_.data() + 3 * nm_, evel_.data() + 3 * nm_, enorm_.data());
     const std::vector<double>& wr = half ? wall_.density_half() : wall_.density();
+    const double vr = wall_.vertical_over_lateral();
     for (std::size_t w = 0; w < nw_; ++w) {
       const double rho = wr[w];
       erho_[nm_ + w] = rho;
       einv_rho_[nm_ + w] = 1.0 / rho;
-      wsr2_[w] = -wall_.pressure(rho) / (rho * rho);
+      const double q = -wall_.pressure(rho) / (rho * rho);
+      wsr2_[2 * w] = q;
+      wsr2_[2 * w + 1] = q * vr;
     }
   }
 }
@@ -630,7 +638,7 @@ void Solver::rebuild() {
   esr2_.resize(6 * nm_);
   einv_rho_.resize(ne);
   enorm_.resize(3 * nw_);
-  wsr2_.resize(nw_);
+  wsr2_.resize(2 * nw_);
   for (auto& w : twdrho_) w.resize(nw_);
   refresh_extras(t_, false);
   ecell_of_.resize(ne);

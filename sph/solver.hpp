@@ -100,6 +100,9 @@ class Solver {
   double dissipated_viscosity() const { return e_av_; }
   double wall_work() const { return e_wall_; }
   double wall_radius() const;
+  // Vertical force (N) of the mirror particles on the material at the last
+  // stage: the base reaction when the only mirrors are the base ghosts.
+  double base_force() const { return mirror_force_z_; }
   // Smallest distance from a material particle to the innermost wall
   // particles minus the kernel support (negative: material within the
   // wall's kernel support). +inf without wall.
@@ -163,7 +166,7 @@ class Solver {
   PairLists pl_;
   // tallies
   double e_plastic_ = 0, e_av_ = 0, e_wall_ = 0;
-  double stage_av_power_ = 0, stage_wall_power_ = 0;
+  double stage_av_power_ = 0, stage_wall_power_ = 0, mirror_force_z_ = 0;
   std::vector<double> tpower_;  // per thread: av, wall
   Diverged div_;
   long pairs_processed_ = 0, builds_ = 0, corrections_ = 0;
