@@ -123,7 +123,7 @@ def _side_view(ax, path, solver, which, title):
         geo = M.case_geometry(rf.case, solver)
         if not rf.frames:
             ax.text(0.5, 0.5, "no frames", ha="center", transform=ax.transAxes)
-            return None
+            return math.nan, 0.0
         fr = rf.frame(which)
         info = rf.frames[which]
     s, r_i = geo["size"], geo["r_i"]
@@ -140,7 +140,8 @@ def _side_view(ax, path, solver, which, title):
                                         edgecolors="k", linewidths=0.2))
     ax.set_aspect("equal")
     ax.set_title(title, fontsize=9)
-    return info.time
+    reach = float(np.max(np.abs(xy[:, 0]) + 0.5 * d)) if len(d) else 0.0
+    return info.time, reach
 
 
 def fig_side(results_dir, case, a, fname, loaded):
@@ -165,7 +166,8 @@ def fig_side(results_dir, case, a, fname, loaded):
                 ax.text(0.5, 0.5, f"{LABEL[solver]}: n/a", ha="center", va="center",
                         transform=ax.transAxes)
                 continue
-            t = _side_view(ax, m["path"], solver, which, "")
+            t, reach = _side_view(ax, m["path"], solver, which, "")
+            xmax = max(xmax, min(1.05 * reach, 4.0 * xmax))
             tn = t / m["t_f"] if _finite(t, m["t_f"]) and m["t_f"] > 0 else math.nan
             ax.set_title(f"{LABEL[solver]} {lab}, t_n = {_fmt(tn, 3)}", fontsize=9)
             if i == 1 and m.get("profile_final") is not None:
@@ -176,6 +178,7 @@ def fig_side(results_dir, case, a, fname, loaded):
     for ax in axes.ravel():
         ax.set_xlim(-xmax, xmax)
         ax.set_ylim(0, zmax)
+        ax.set_aspect("equal")
     for ax in axes[-1]:
         ax.set_xlabel("x / r_i  (slice |y| < one particle size)")
     for ax in axes[:, 0]:
