@@ -1,0 +1,13 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Tests of the SPH solver (CTest label `sph`).
+foreach(t kernels drucker_prager elastic_wave column_rest collapse resume)
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.cpp)
+    continue()
+  endif()
+  add_executable(test_sph_${t} test_${t}.cpp)
+  target_link_libraries(test_sph_${t} PRIVATE sph_core GTest::gtest_main)
+  target_compile_definitions(test_sph_${t} PRIVATE COLLAPSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME sph.${t} COMMAND test_sph_${t})
+  set_tests_properties(sph.${t} PROPERTIES LABELS sph TIMEOUT 300
+    ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+endforeach()
