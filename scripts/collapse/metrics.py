@@ -179,8 +179,11 @@ def surface_profile(x, y, top, size, column_factor=COLUMN_FACTOR,
         x, y, top = x[~far], y[~far], top[~far]
         if len(x) == 0:
             return SurfaceProfile(np.zeros(0), np.zeros(0), size, c, np.zeros((0, 0)))
-    ix = np.rint(x / c).astype(np.int64)
-    iy = np.rint(y / c).astype(np.int64)
+    # column k spans [(k - 1/2) c, (k + 1/2) c): ties go up, so a lattice
+    # whose points fall on column edges (to round-off) still puts the same
+    # number in each
+    ix = np.floor(x / c + (0.5 + 1e-6)).astype(np.int64)
+    iy = np.floor(y / c + (0.5 + 1e-6)).astype(np.int64)
     m = int(max(np.abs(ix).max(), np.abs(iy).max())) + 2
     w = 2 * m + 1
     cell = (ix + m) * w + (iy + m)

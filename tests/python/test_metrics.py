@@ -294,3 +294,16 @@ def test_friction_share():
 def test_energy_loss_fraction():
     assert M.energy_loss_fraction(2.0, 0.5) == pytest.approx(0.75)
     assert math.isnan(M.energy_loss_fraction(0.0, 0.0))
+
+
+def test_lattice_on_column_edges_gives_uniform_columns():
+    """A lattice with points at i dx (on the column edges of c = 2 dx) still
+    gives a flat surface everywhere inside the column, edge rings included."""
+    dx = 0.05
+    g = np.arange(-20, 21) * dx
+    X, Y, Z = np.meshgrid(g, g, (np.arange(10) + 0.5) * dx, indexing="ij")
+    keep = np.hypot(X, Y) <= 1.0 + 1e-9
+    prof = M.surface_profile(X[keep], Y[keep], Z[keep] + dx / 2, dx)
+    inner = prof.r < 1.0 - 2 * dx
+    assert np.allclose(prof.h[inner], 0.5)
+    assert prof.runout() == pytest.approx(1.0, abs=2 * dx)
