@@ -293,6 +293,9 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
   key += "pack.in=" + std::to_string(std::hash<std::string>{}(read_text(scripts_dir + "/pack.in") +
                                                                read_text(scripts_dir + "/common.in")));
   key += "\nbox_r=" + fmt(box_r) + "\n";
+  for (size_t i = 1; i + 2 < liggghts_args.size(); ++i)  // -var overrides
+    if (!strcmp(liggghts_args[i], "-var") || !strcmp(liggghts_args[i], "-v"))
+      key += std::string("-var ") + liggghts_args[i + 1] + "=" + liggghts_args[i + 2] + "\n";
   const std::string keyfile = out_dir + "/packing.key";
   int reuse = 0;
   if (me == 0) reuse = file_exists(out_dir + "/packing.restart") && read_text(keyfile) == key;

@@ -22,6 +22,11 @@ with h5py.File(os.path.join(out, "dem.h5")) as f:
     s = {k: f["series"][k][:] for k in f["series"]}
     status = f.attrs["status"]
     particles = int(f.attrs["particles"])
+    frames = sorted(f["frames"].keys())
+    last = f["frames"][frames[-1]]
+    frame_ok = all(k in last for k in ("position", "velocity", "radius", "angular_velocity")) \
+        and last["position"].shape == (particles, 3)
+    t_last_frame = float(last.attrs["time"])
 names = ["potential_energy", "kinetic_energy", "rotational_energy", "elastic_energy",
          "dissipated_friction", "dissipated_damping", "dissipated_rotational_resistance"]
 total = sum(s[k] for k in names) - s["wall_work"]
@@ -29,6 +34,8 @@ fails = []
 print("particles", particles, "outputs", len(total), "E_pi", E_pi)
 for k in names + ["wall_work"]:
     print("  %-34s %+.4e -> %+.4e" % (k, s[k][0], s[k][-1]))
+T.check("frames: first and last written, datasets complete", 1.0 if (frame_ok and len(frames) >= 2) else 0.0, 1.0, 0.0, fails)
+T.check("last frame at the last output time", t_last_frame, float(s["time"][-1]), 1e-12, fails)
 T.check("status completed", 1.0 if status == "completed" else 0.0, 1.0, 0.0, fails)
 T.check_le("max |budget(t) - budget(0)| / E_pi", float(np.max(np.abs(total - total[0]))) / E_pi, 0.01, fails)
 T.check_le("budget series = sum of the parts (extras)", float(np.max(np.abs(total - s["energy_balance"]))) / E_pi, 1e-12, fails)
