@@ -321,11 +321,17 @@ def _verdict(flags):
     return "holds" if all(flags) else "fails"
 
 
+def final_deposit(m):
+    """True when a run's last state is a final deposit: status completed and
+    not flagged unsettled by the solver (settled = 0)."""
+    return m is not None and m["status"] == "completed" and m.get("settled") != 0
+
+
 def findings(cases, loaded):
     """[(statement, verdict, evidence)] for the seed's qualitative findings.
-    Only completed runs count; a run still 'running' (killed) or diverged is
-    plotted but not judged."""
-    loaded = {k: v for k, v in loaded.items() if v is not None and v["status"] == "completed"}
+    Only final deposits count (final_deposit); a run killed, diverged or
+    stopped at t_max before settling is plotted but not judged."""
+    loaded = {k: v for k, v in loaded.items() if final_deposit(v)}
     out = []
     # 1 deposit keeps its height at a = 0.55
     case = _case_for(cases, A_SMALL)
@@ -437,8 +443,9 @@ def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None):
                      f"`{os.path.relpath(m['path'], results_dir)}` |")
     L += ["", "## Metrics", "",
           "Values marked * come from a run that did not complete (status running, "
-          "interrupted or diverged): the state it reached, not a final deposit. "
-          "Such runs are not used for the findings below.", ""]
+          "interrupted or diverged) or that reached t_max before settling (settled = 0): "
+          "the state it reached, not a final deposit. Such runs are not used for the "
+          "findings below.", ""]
     for case, a, _p in cases:
         L += [f"### {case} (a = {a})", "",
               "| metric | SPH | DEM | rel. diff | geometric 24 deg | geometric 30 deg | Lube 2004 |",
@@ -452,7 +459,7 @@ def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None):
             gv = [(_fmt(geo[th][gkey]) if gkey and geo else "") for th in REFERENCE_THETAS]
             lube = _fmt(float(M.lube_runout(a))) if key == "rf_over_ri" and a else ""
             rel = _rel(dv, sv)
-            star = {n: ("*" if m is not None and m["status"] != "completed" and _finite(v) else "")
+            star = {n: ("*" if m is not None and not final_deposit(m) and _finite(v) else "")
                     for n, m, v in (("s", s, sv), ("d", d, dv))}
             rs = "*" if star["s"] or star["d"] else ""
             L.append(f"| {label} | {_fmt(sv)}{star['s']} | {_fmt(dv)}{star['d']} | "

@@ -83,3 +83,18 @@ def test_open_run_on_missing_or_broken_file(tmp_path):
     bad = tmp_path / "bad.h5"
     bad.write_bytes(b"not hdf5")
     assert open_run(str(bad)) is None
+
+
+def test_energy_from_frames_when_series_lacks_it(tmp_path):
+    """Without a potential_energy series, E_pi and E_pf come from the first and
+    last frames (SPH mass density * dx^3) and agree with the series."""
+    p = write_fake_run(str(tmp_path / "sph.h5"), "sph", 2.0)
+    ref = M.run_metrics(p, with_history=False)
+    import h5py
+    with h5py.File(p, "r+") as f:
+        f["series/potential_energy"][...] = 0.0
+        f["series"].attrs["unavailable"] = list(f["series"].attrs["unavailable"]) + ["potential_energy"]
+    m = M.run_metrics(p, with_history=False)
+    assert m["E_pi"] == pytest.approx(ref["E_pi"], rel=1e-9)
+    assert m["dE_over_Epi"] == pytest.approx(ref["dE_over_Epi"], rel=1e-9)
+    assert m["dE_over_Epi"] > 0.5

@@ -207,3 +207,12 @@ def test_runs_missing_outputs_then_reuses_them(tmp_path):
     assert p.returncode == 0, p.stderr
     assert p.stdout.count("reuse ") == 3
     assert p.stdout.count("start ") == 1 and "start  dem a2.0" in p.stdout
+
+
+def test_only_final_deposits_are_judged():
+    from collapse.figures import final_deposit
+    assert final_deposit({"status": "completed", "settled": 1.0})
+    assert final_deposit({"status": "completed", "settled": float("nan")})   # no attribute
+    assert not final_deposit({"status": "completed", "settled": 0.0})        # stopped at t_max
+    assert not final_deposit({"status": "running", "settled": 1.0})
+    assert not final_deposit(None)
