@@ -83,9 +83,15 @@ def packing_fill(surface, rmax, hmax, d, rng, nn=1.1, jitter=0.05):
     I, J = np.meshgrid(np.arange(lo[0], hi[0] + 1), np.arange(lo[1], hi[1] + 1), indexing="ij")
     I, J = I.ravel(), J.ravel()
     out = []
+    margin = A * math.sqrt(3.0)
     for k in range(lo[2], hi[2] + 1):
         cells = np.column_stack([I, J, np.full(I.size, k)]) * A + off
-        P = (cells[:, None, :] + basis[None, :, :]).reshape(-1, 3) @ R.T + centre
+        W = cells @ R.T + centre                 # cell origins, world frame
+        near = (W[:, 2] >= -margin) & (W[:, 2] <= hmax + margin) & \
+            (np.abs(W[:, 0]) <= rmax + margin) & (np.abs(W[:, 1]) <= rmax + margin)
+        if not near.any():
+            continue
+        P = (cells[near][:, None, :] + basis[None, :, :]).reshape(-1, 3) @ R.T + centre
         m = (P[:, 2] >= 0) & (P[:, 2] <= hmax) & (np.abs(P[:, 0]) <= rmax) & (np.abs(P[:, 1]) <= rmax)
         P = P[m]
         P = P[P[:, 2] <= surface(np.hypot(P[:, 0], P[:, 1]))]
