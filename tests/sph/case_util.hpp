@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// Test cases built from TOML text (self-contained: no include).
+#pragma once
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "common/case.hpp"
+
+namespace sph_test {
+
+// The seed's material (physics.md section 1) with the given overrides
+// appended (TOML keys later in the text override nothing: give each key once).
+inline std::string material_toml() {
+  return R"(
+[dem]
+d_p = 9.5e-4
+kn = 145.0
+ks = 120.0
+kn_wall = 130.0
+ks_wall = 110.0
+)";
+}
+
+// Writes the case to a temporary file and loads it.
+inline collapse::Case make_case(const std::string& toml, const std::string& name = "test") {
+  const std::string dir = std::filesystem::temp_directory_path() / ("sph_test_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/" + name + ".toml";
+  {
+    std::ofstream os(path);
+    os << toml << material_toml();
+  }
+  return collapse::load_case(path);
+}
+
+inline std::string temp_dir() {
+  const std::string dir = std::filesystem::temp_directory_path() / ("sph_test_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace sph_test
