@@ -189,25 +189,29 @@ Gathered gather(LAMMPS_NS::LAMMPS* lmp) {
   return g;
 }
 
-// Deposit shape from rank-0 data: height at the centre (top of the spheres
-// within one diameter of the axis) and runout (99th percentile and maximum
-// of r + radius of the spheres).
+// Deposit shape from rank-0 data: height at the centre = mean of the five
+// highest sphere tops (z + radius) within 2 d_p of the axis (one perched
+// sphere does not decide it); runout = 99th percentile (and maximum) of
+// r + radius over all spheres.
 void deposit(const Gathered& g, double d_p, double& h_centre, double& r_f99, double& r_fmax,
              double& z_mean) {
   h_centre = r_f99 = r_fmax = z_mean = 0;
   if (g.n == 0) return;
-  std::vector<double> rr(g.n);
+  std::vector<double> rr(g.n), tops;
   for (size_t k = 0; k < g.n; ++k) {
     const double x = g.x[3 * k], y = g.x[3 * k + 1], z = g.x[3 * k + 2];
     const double rp = std::sqrt(x * x + y * y);
     rr[k] = rp + g.r[k];
-    if (rp < d_p) h_centre = std::max(h_centre, z + g.r[k]);
+    if (rp < 2 * d_p) tops.push_back(z + g.r[k]);
     z_mean += z;
   }
   z_mean /= static_cast<double>(g.n);
   std::sort(rr.begin(), rr.end());
   r_fmax = rr.back();
   r_f99 = rr[static_cast<size_t>(0.99 * (g.n - 1))];
+  std::sort(tops.rbegin(), tops.rend());
+  const size_t k = std::min<size_t>(5, tops.size());
+  for (size_t q = 0; q < k; ++q) h_centre += tops[q] / static_cast<double>(k);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""The small column collapse on 2 MPI processes against 1: same final centre
+"""A column collapse run to its settled deposit on 2 MPI processes against 1: same final centre
 height and runout within 2%, same particle count, energy budget closed on
 both (within 1% of E_pi). The packing is made once (np 1) and reused."""
 import os
@@ -11,7 +11,7 @@ import h5py
 import numpy as np
 import demtest as T
 
-case = os.path.join(os.path.dirname(os.path.abspath(__file__)), "cases", "small_column.toml")
+case = os.path.join(os.path.dirname(os.path.abspath(__file__)), "cases", "mpi_column.toml")
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
 res = {}
 base = tempfile.mkdtemp(prefix="demtest_mpi_")
@@ -29,9 +29,11 @@ for np_ in (1, 2):
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     with h5py.File(os.path.join(out, "dem.h5")) as f:
         s = f["series"]
-        res[np_] = dict(h_f=f.attrs["h_f"], r_f=f.attrs["r_f"], n=int(f.attrs["particles"]),
+        res[np_] = dict(settled=f.attrs["settled"], h_f=f.attrs["h_f"], r_f=f.attrs["r_f"], n=int(f.attrs["particles"]),
                         budget=s["energy_balance"][:], ep0=s["potential_energy"][0])
 fails = []
+T.check("np1 settled", res[1]["settled"], 1.0, 0.0, fails)
+T.check("np2 settled", res[2]["settled"], 1.0, 0.0, fails)
 T.check("particles np2 = np1", res[2]["n"], res[1]["n"], 0.0, fails)
 T.check("final centre height np2 vs np1", res[2]["h_f"], res[1]["h_f"], 0.02, fails)
 T.check("runout (99th percentile) np2 vs np1", res[2]["r_f"], res[1]["r_f"], 0.02, fails)
