@@ -16,13 +16,16 @@ Free surface h(r)  (surface_profile)
        axis. A column's surface height H is the k-th highest top in it (k = 2:
        one particle perched on the surface does not count); a column holding
        fewer than min_count = 2 particles has H = 0 (no deposit there).
-    3. h(r) is the mean of H over all columns -- empty ones included, as 0 --
-       whose centre lies in a ring of width c/2; the ring's radius is the mean
-       centre distance of its columns. Columns have equal area, so this is the
+    3. Each column is placed at a radius: a filled column at the radius of
+       the particle that gave its H (so a sloping surface is not shifted by
+       where in the column the highest particle sits), an empty one at its
+       centre. h(r) is the mean of H over all columns -- empty ones included,
+       as 0 -- placed in a ring of width c/2; the ring's radius is the mean
+       radius of its columns. Columns have equal area, so this is the
        azimuthal average of the surface height. A stray particle changes one
        column at most, and a ring of radius r has about pi r / c columns, so
        it cannot make a ring look covered.
-h_f = h(0)  height at the centre (the column on the axis).
+h_f  H of the column on the axis (|x|, |y| < c/2), last frame.
 h_corner = h(r_i - s), linear interpolation between rings: the corner of the
      initial column, taken one particle size inside the initial wall so that
      the initial column gives h_i and not a value halfway down its smeared
@@ -132,6 +135,7 @@ class SurfaceProfile:
     size: float                 # particle size s
     column: float               # column side c
     columns: np.ndarray = field(repr=False, default=None)  # H on the column grid
+    axis: float = math.nan      # H of the column on the axis
 
     def at(self, radius):
         """h at `radius` by linear interpolation (0 beyond the last ring)."""
@@ -141,10 +145,8 @@ class SurfaceProfile:
 
     @property
     def centre(self):
-        """h_f: h at r = 0 (the column on the axis)."""
-        if len(self.r) == 0 or self.r[0] > 0.5 * self.column:
-            return math.nan
-        return float(self.h[0])
+        """h_f: the surface height H of the column on the axis."""
+        return float(self.axis)
 
     def runout(self, threshold=None):
         """r_f: outermost radius where h(r) falls below `threshold` (default s)."""
@@ -160,7 +162,8 @@ class SurfaceProfile:
 
 
 def surface_profile(x, y, top, size, column_factor=COLUMN_FACTOR,
-                    ring_factor=RING_FACTOR, min_count=MIN_COUNT, rank=TOP_RANK):
+                    ring_factor=RING_FACTOR, min_count=MIN_COUNT, rank=TOP_RANK,
+                    locate="particle"):
     """Free-surface profile h(r) of a deposit from particle tops (see module doc).
 
     x, y, top: 1-D arrays (top = height of each particle's top); size: s.
@@ -201,6 +204,11 @@ def surface_profile(x, y, top, size, column_factor=COLUMN_FACTOR,
     gi = (np.arange(w) - m) * c
     dist = np.hypot(gi[:, None], gi[None, :])
     inside = dist <= (m - 0.5) * c
+    if locate == "particle":
+        rp = np.hypot(x, y)[order][starts[filled] + k - 1]
+        dist = dist.ravel().copy()
+        dist[filled] = rp
+        dist = dist.reshape(w, w)
     ring_w = ring_factor * c
     ring = np.floor(dist[inside] / ring_w + 0.5).astype(np.int64)
     nring = ring.max() + 1
@@ -210,7 +218,7 @@ def surface_profile(x, y, top, size, column_factor=COLUMN_FACTOR,
     has = n_in > 0
     r = sum_r[has] / n_in[has]
     h = sum_h[has] / n_in[has]
-    return SurfaceProfile(r, h, size, c, H)
+    return SurfaceProfile(r, h, size, c, H, float(H[m, m]))
 
 
 def frame_profile(frame, solver, size, **kw):

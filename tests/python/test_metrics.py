@@ -216,8 +216,9 @@ def test_initial_column_profile(deposits, kind):
     s = dep["size"]
     prof = _profile(dep["initial"], s)
     assert prof.centre == pytest.approx(0.55, rel=0.01)
-    # a vertical edge is smeared over half a column (s) plus a particle radius
-    assert prof.runout() == pytest.approx(1.0, abs=2.5 * s)
+    # a vertical edge falls between two rings (c/2 = s apart), and the
+    # spheres of the DEM-like column reach s/2 beyond r = 1
+    assert prof.runout() == pytest.approx(1.0, abs=2.0 * s)
     inner = prof.r < 0.8
     assert np.all(np.abs(prof.h[inner] - 0.55) < s)
     # the corner, one particle size inside the initial wall, is at full height

@@ -45,7 +45,7 @@ def make_set(tmp_path, solvers=("sph", "dem"), skip=(), a_values=A_VALUES):
             out.parent.mkdir(parents=True, exist_ok=True)
             # SPH at its friction angle; DEM at a lower repose angle, so a
             # longer runout, as the seed found
-            write_fake_run(str(out), solver, a, theta=30.0 if solver == "sph" else 27.0)
+            write_fake_run(str(out), solver, a, theta=30.0 if solver == "sph" else 24.0)
     return set_dir, res
 
 
@@ -174,7 +174,7 @@ a = float(re.search(r"aspect_ratio = ([0-9.]+)", open(case).read()).group(1))
 if os.environ.get("FAKE_FAIL") == solver + str(a):
     sys.exit(3)
 time.sleep(0.2)
-write_fake_run(out, solver, a, theta=30.0 if solver == "sph" else 27.0)
+write_fake_run(out, solver, a, theta=30.0 if solver == "sph" else 24.0)
 print("fake", solver, case, out)
 """
 
