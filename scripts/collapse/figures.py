@@ -344,7 +344,7 @@ def findings(cases, loaded):
         flags.append(m["hf_over_hi"] >= 1 - tol)
         ev.append(f"{LABEL[solver]} h_f/h_i = {m['hf_over_hi']:.3f} (holds if >= {1 - tol:.3f})")
     out.append((f"The deposit keeps its height at a = {A_SMALL}", _verdict(flags),
-                "; ".join(ev) or "no output"))
+                "; ".join(ev) or "no final deposit"))
     # 2 a cone with a tip at a = 2.0
     case = _case_for(cases, A_LARGE)
     flags, ev = [], []
@@ -357,7 +357,7 @@ def findings(cases, loaded):
         flags.append(ratio < 0.9)
         ev.append(f"{LABEL[solver]} h(0.2 r_f)/h_f = {ratio:.3f} (a cone has 0.8, holds if < 0.9)")
     out.append((f"The deposit at a = {A_LARGE} is a cone with a tip", _verdict(flags),
-                "; ".join(ev) or "no output"))
+                "; ".join(ev) or "no final deposit"))
     # 3 DEM runout slightly larger than SPH
     flags, ev = [], []
     for case, a, _p in cases:
@@ -369,7 +369,7 @@ def findings(cases, loaded):
         ev.append(f"a = {a}: DEM {d['rf_over_ri']:.3f}, SPH {s['rf_over_ri']:.3f} r_i "
                   f"({100 * rel:+.1f} %)")
     out.append((f"DEM runout is slightly larger than SPH (by 0 to {100 * SLIGHTLY:g} %)",
-                _verdict(flags), "; ".join(ev) or "no pair of outputs"))
+                _verdict(flags), "; ".join(ev) or "no pair of final deposits"))
     # 4 dE/E_pi grows with a
     flags, ev = [], []
     for solver in SOLVERS:
@@ -381,7 +381,7 @@ def findings(cases, loaded):
         vals = [v for _a, v in pts]
         flags.append(all(v1 > v0 for v0, v1 in zip(vals, vals[1:])))
         ev.append(f"{LABEL[solver]}: " + ", ".join(f"{a}: {v:.3f}" for a, v in pts))
-    out.append(("dE/E_pi grows with a", _verdict(flags), "; ".join(ev) or "fewer than two outputs"))
+    out.append(("dE/E_pi grows with a", _verdict(flags), "; ".join(ev) or "fewer than two final deposits"))
     # 5 E_f/E_d grows with time, largest at a = 0.55
     flags, ev, final = [], [], {}
     for case, a, _p in cases:
@@ -470,6 +470,8 @@ def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None):
             L.append(f"| E_f / E_d at t_n = 1 (DEM) | n/a | {_fmt(v)} | n/a | | | |")
         L.append("")
     L += ["## The seed paper's findings", "",
+          "Judged on final deposits only: runs with status completed that did not stop "
+          "unsettled at t_max. Criteria: docs/metrics.md.", "",
           "| # | finding | verdict | evidence |", "|---|---|---|---|"]
     for i, (stmt, verdict, ev) in enumerate(findings(cases, loaded), 1):
         L.append(f"| {i} | {stmt} | **{verdict}** | {ev} |")
