@@ -217,7 +217,7 @@ void deposit(const Gathered& g, double d_p, double& h_centre, double& r_f99, dou
 }  // namespace
 
 int run_case(const std::string& case_path, std::string out_dir, std::string scripts_dir,
-             const std::vector<char*>& liggghts_args) {
+             const std::vector<char*>& liggghts_args, bool resume) {
   const int me = rank();
   Case c;
   try {
@@ -305,6 +305,24 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
   if (me == 0) reuse = file_exists(out_dir + "/packing.restart") && read_text(keyfile) == key;
   MPI_Bcast(&reuse, 1, MPI_INT, 0, MPI_COMM_WORLD);
 
+  // a resumed run: the checkpoint's state (written by rank 0, see below)
+  double ck[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // step_rel start_step rows frames off_f off_d off_r off_w
+  if (resume) {
+    int ok = 0;
+    if (me == 0) {
+      std::ifstream f(out_dir + "/checkpoint.txt");
+      ok = static_cast<bool>(f >> ck[0] >> ck[1] >> ck[2] >> ck[3] >> ck[4] >> ck[5] >> ck[6] >> ck[7]) &&
+           file_exists(out_dir + "/checkpoint.restart") && file_exists(out_dir + "/dem.h5");
+    }
+    MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (!ok) {
+      if (me == 0) std::cerr << "liggghts-collapse: -resume: no usable checkpoint in " << out_dir << "\n";
+      return 2;
+    }
+    MPI_Bcast(ck, 8, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    reuse = 1;  // no packing
+  }
+
   double porosity = 0, h_pack = 0;
   if (!reuse) {
     if (me == 0) std::cerr << "liggghts-collapse: packing " << n << " spheres\n";
@@ -339,7 +357,7 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
                 << " m (h_i " << h_i << " m)\n";
     }
   } else if (me == 0) {
-    std::cerr << "liggghts-collapse: reusing " << out_dir << "/packing.restart\n";
+    if (!resume) std::cerr << "liggghts-collapse: reusing " << out_dir << "/packing.restart\n";
     std::string js = read_text(out_dir + "/packing.json");
     auto num = [&](const char* k) {
       size_t pos = js.find(std::string("\"") + k + "\": ");
@@ -353,18 +371,33 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
 
   // ------------------------------------------------------------ collapse
   install_interrupt_handlers();
-  Instance L(liggghts_args, out_dir + "/log.collapse.liggghts", vars);
+  vars.push_back({"resume", resume ? "1" : "0"});
+  vars.push_back({"off_f", fmt(ck[4])});
+  vars.push_back({"off_d", fmt(ck[5])});
+  vars.push_back({"off_r", fmt(ck[6])});
+  vars.push_back({"off_w", fmt(ck[7])});
+  if (resume) {
+    vars.push_back({"start_step", std::to_string(static_cast<long>(ck[1]))});
+    for (auto& kv : vars)
+      if (kv.first == "packfile") kv.second = out_dir + "/checkpoint.restart";
+  }
+  Instance L(liggghts_args, out_dir + (resume ? "/log.resume.liggghts" : "/log.collapse.liggghts"), vars);
   L.file(scripts_dir + "/collapse.in");
   L.set_origin();
+  if (resume) L.step0 = static_cast<long>(ck[1]);
   const long particles = static_cast<long>(L.lmp->atom->natoms);
 
   std::unique_ptr<OutputWriter> out;
   const std::vector<std::string> extras = {"energy_balance", "wall_radial_force", "wall_contacts",
                                            "base_contacts"};
   if (me == 0) {
-    out.reset(new OutputWriter(out_dir + "/dem.h5", "dem", c, {}, extras));
-    out->set_attribute("packing_porosity", porosity);
-    out->set_attribute("packing_height", h_pack);
+    if (resume) {
+      out = OutputWriter::reopen(out_dir + "/dem.h5", static_cast<size_t>(ck[2]), static_cast<int>(ck[3]));
+    } else {
+      out.reset(new OutputWriter(out_dir + "/dem.h5", "dem", c, {}, extras));
+      out->set_attribute("packing_porosity", porosity);
+      out->set_attribute("packing_height", h_pack);
+    }
   }
   Progress progress("dem " + c.name, c.run.t_max);
   const auto t_start = std::chrono::steady_clock::now();
@@ -374,7 +407,7 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
 
   const long per_output = std::max(1L, static_cast<long>(std::lround(c.run.output_interval / p.dt)));
   const long max_steps = static_cast<long>(std::ceil(c.run.t_max / p.dt - 1e-9));
-  int n_out = 0;
+  int n_out = resume ? static_cast<int>(ck[2]) : 0;
   bool settled = false;
   double t_f = -1;
 
@@ -407,11 +440,33 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
     return row;
   };
 
+  // A checkpoint: the restart file, then (rank 0) the driver's state, each
+  // written to a temporary name and renamed, so a kill leaves the last
+  // complete checkpoint.
+  auto checkpoint = [&]() {
+    const std::string f = out_dir + "/checkpoint.restart";
+    L.cmd("write_restart " + f + ".new");
+    double st[8] = {static_cast<double>(L.step()), static_cast<double>(L.step0), 0, 0,
+                    L.fv("eb", 4), L.fv("eb", 5), L.fv("eb", 6), L.fv("eb", 7)};
+    MPI_Barrier(MPI_COMM_WORLD);
+    if (me == 0) {
+      st[2] = static_cast<double>(out->series_rows());
+      st[3] = out->frames();
+      std::rename((f + ".new").c_str(), f.c_str());
+      FILE* o = fopen((out_dir + "/checkpoint.txt.new").c_str(), "w");
+      fprintf(o, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", st[0], st[1], st[2], st[3], st[4],
+              st[5], st[6], st[7]);
+      fprintf(o, "# step_rel start_step rows frames friction damping rotres wall_work\n");
+      fclose(o);
+      std::rename((out_dir + "/checkpoint.txt.new").c_str(), (out_dir + "/checkpoint.txt").c_str());
+    }
+  };
+
   L.cmd("run 0");
-  write_output(true);
+  if (!resume) write_output(true);
   RunStatus status = RunStatus::completed;
   std::string message;
-  long done = 0;
+  long done = resume ? static_cast<long>(ck[0]) : 0;
   while (done < max_steps) {
     const long nrun = std::min(per_output, max_steps - done);
     L.cmd("run " + std::to_string(nrun) + " pre no post no");
@@ -438,8 +493,8 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
       message = "SIGINT/SIGTERM";
     }
     write_output(last || stop_now != 0);
-    if (c.run.checkpoint_every > 0 && n_out % c.run.checkpoint_every == 0)
-      L.cmd("write_restart " + out_dir + "/checkpoint.restart");
+    if ((c.run.checkpoint_every > 0 && n_out % c.run.checkpoint_every == 0) || stop_now == 2)
+      checkpoint();
     if (last || stop_now) break;
   }
   progress.finish(L.time(), L.step());

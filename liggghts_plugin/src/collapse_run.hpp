@@ -11,7 +11,10 @@
 //      driver advances the run one output interval at a time, writes the
 //      HDF5 series/frames (rank 0 gathers), ends when settled (kinetic
 //      energy < settle_ke_fraction E_pi, no wall contact, t >= settle_min_time)
-//      or at t_max.
+//      or at t_max. Every checkpoint_every outputs (and on SIGINT/SIGTERM)
+//      a checkpoint: OUT/checkpoint.restart + OUT/checkpoint.txt.
+//   3. resume (-resume): continues from the last checkpoint, appending to
+//      the same OUT/dem.h5 (rows/frames after the checkpoint are dropped).
 #pragma once
 
 #include <string>
@@ -21,7 +24,7 @@ namespace collapse {
 namespace dem {
 
 int run_case(const std::string& case_path, std::string out_dir, std::string scripts_dir,
-             const std::vector<char*>& liggghts_args);
+             const std::vector<char*>& liggghts_args, bool resume = false);
 
 }  // namespace dem
 }  // namespace collapse

@@ -2,8 +2,9 @@
 //
 // liggghts-collapse: LIGGGHTS 3.8 (libliggghts.so) with the project's styles.
 //
-//   liggghts-collapse -case FILE.toml [-out DIR] [-scripts DIR] [stock flags]
-//       packing + collapse of the case (see collapse_run.hpp)
+//   liggghts-collapse -case FILE.toml [-out DIR] [-scripts DIR] [-resume] [stock flags]
+//       packing + collapse of the case (see collapse_run.hpp); -resume
+//       continues from OUT's last checkpoint
 //   liggghts-collapse --check FILE.toml
 //       prints the resolved case (JSON) and exits
 //   liggghts-collapse [stock flags: -in, -var, -echo, -log, -screen, ...]
@@ -33,12 +34,14 @@ int main(int argc, char** argv) {
 
   // -case/-out/-scripts are ours; everything else goes to LIGGGHTS.
   std::string case_path, out_dir, scripts_dir;
+  bool resume = false;
   std::vector<char*> pass;
   pass.push_back(argv[0]);
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "-case") == 0 && i + 1 < argc) case_path = argv[++i];
     else if (std::strcmp(argv[i], "-out") == 0 && i + 1 < argc) out_dir = argv[++i];
     else if (std::strcmp(argv[i], "-scripts") == 0 && i + 1 < argc) scripts_dir = argv[++i];
+    else if (std::strcmp(argv[i], "-resume") == 0) resume = true;
     else pass.push_back(argv[i]);
   }
   // `-screen none` leaves LIGGGHTS' screen pointer NULL, and some stock
@@ -52,7 +55,7 @@ int main(int argc, char** argv) {
 
   int rc = 0;
   if (!case_path.empty()) {
-    rc = collapse::dem::run_case(case_path, out_dir, scripts_dir, pass);
+    rc = collapse::dem::run_case(case_path, out_dir, scripts_dir, pass, resume);
   } else {
     int pargc = static_cast<int>(pass.size());
     char** pargv = pass.data();

@@ -21,7 +21,11 @@ FixEnergyBudget::FixEnergyBudget(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, n
   while (iarg < narg) {
     if (strcmp(arg[iarg], "zref") == 0 && iarg + 1 < narg) { zref_ = force->numeric(FLERR, arg[iarg + 1]); iarg += 2; }
     else if (strcmp(arg[iarg], "gravity") == 0 && iarg + 1 < narg) { g_ = force->numeric(FLERR, arg[iarg + 1]); iarg += 2; }
-    else error->all(FLERR, "Illegal fix energy/budget command: fix ID group energy/budget [zref Z0] [gravity G]");
+    else if (strcmp(arg[iarg], "offset") == 0 && iarg + 4 < narg) {
+      for (int q = 0; q < 4; ++q) offset_[q] = force->numeric(FLERR, arg[iarg + 1 + q]);
+      iarg += 5;
+    }
+    else error->all(FLERR, "Illegal fix energy/budget command: fix ID group energy/budget [zref Z0] [gravity G] [offset F D R W]");
   }
   scalar_flag = 1;
   vector_flag = 1;
@@ -79,6 +83,7 @@ void FixEnergyBudget::reduce() {
   }
   MPI_Allreduce(loc, v_, 13, MPI_DOUBLE, MPI_SUM, world);
   for (Fix* f : rotres_) v_[6] += f->compute_scalar();  // already global
+  for (int q = 0; q < 4; ++q) v_[4 + q] += offset_[q];
   v_[8] = v_[0] + v_[1] + v_[2] + v_[3] + v_[4] + v_[5] + v_[6] - v_[7];
   step_ = update->ntimestep;
 }

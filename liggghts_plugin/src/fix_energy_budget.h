@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 //
-//   fix ID group energy/budget [zref Z0] [gravity G]
+//   fix ID group energy/budget [zref Z0] [gravity G] [offset F D R W]
 //
 // Gathers the energy budget of the group (gravity G along -z, potential
 // energy measured from z = Z0) from the state and from the project's styles
@@ -13,7 +13,8 @@
 //   7 dissipated by rotational resistance   8 work of the walls on the particles
 //   9 balance = 1+2+3+4+5+6+7-8 (constant to round-off and integration error)
 //  10-13 the pair's own elastic, friction, normal damping, tangential damping
-// Global scalar: the balance (9).
+// Global scalar: the balance (9). `offset` adds constants to 5-8 (the
+// cumulative quantities of a run continued from a checkpoint).
 #pragma once
 
 #include <vector>
@@ -33,6 +34,7 @@ class FixEnergyBudget : public Fix {
  private:
   void reduce();
   double zref_ = 0, g_ = 9.81;
+  double offset_[4] = {0, 0, 0, 0};
   double v_[13];
   bigint step_ = -1;
   std::vector<Fix*> walls_, rotres_;

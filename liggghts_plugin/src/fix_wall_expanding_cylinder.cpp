@@ -30,7 +30,7 @@ FixWallExpandingCylinder::FixWallExpandingCylinder(LAMMPS* lmp, int narg, char**
   cylinder_ = !base_only;
   base_ = base_only;
   double kn = -1, kt = -1, e = -1, mu = -1, tdamp = 0;
-  bool have_radius = false;
+  bool have_radius = false, have_step0 = false;
   int iarg = 3;
   auto need = [&](int n) {
     if (iarg + n >= narg) error->all(FLERR, (std::string("fix ") + style + ": missing value after " + arg[iarg]).c_str());
@@ -49,6 +49,12 @@ FixWallExpandingCylinder::FixWallExpandingCylinder(LAMMPS* lmp, int narg, char**
       have_radius = true;
       iarg += 2;
     } else if (!base_only && strcmp(a, "rate") == 0) { need(1); rate_ = num(1); iarg += 2; }
+    else if (!base_only && strcmp(a, "start_step") == 0) {
+      need(1);
+      step0_ = static_cast<bigint>(num(1));
+      have_step0 = true;
+      iarg += 2;
+    }
     else if (!base_only && strcmp(a, "center") == 0) { need(2); cx_ = num(1); cy_ = num(2); iarg += 3; }
     else if (!base_only && strcmp(a, "zlo") == 0) { need(1); zlo_ = num(1); iarg += 2; }
     else if (!base_only && strcmp(a, "zhi") == 0) { need(1); zhi_ = num(1); iarg += 2; }
@@ -68,7 +74,7 @@ FixWallExpandingCylinder::FixWallExpandingCylinder(LAMMPS* lmp, int narg, char**
   if (mu < 0) error->all(FLERR, "fix wall: mu must be given, >= 0");
   law_.set(kn, kt, e, mu, tdamp);
 
-  step0_ = update->ntimestep;
+  if (!have_step0) step0_ = update->ntimestep;
   radius_ = prev_radius_ = r0_;
   wall_speed_ = rate_;
 

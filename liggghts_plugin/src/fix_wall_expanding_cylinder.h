@@ -4,13 +4,14 @@
 // spring-dashpot + Coulomb law (contact/linear_spring_dashpot.hpp), tangential
 // history per particle and energy tallies.
 //
-//   fix ID group wall/expanding_cylinder radius R0|v_name [rate UR]
+//   fix ID group wall/expanding_cylinder radius R0|v_name [rate UR] [start_step S]
 //       [center CX CY] [zlo Z] [zhi Z] [base Z0]
 //       kn KN kt KT e E mu MU [tdamp R]
 //   fix ID group wall/base_plane z Z0 kn KN kt KT e E mu MU [tdamp R]
 //
 // Cylinder: axis parallel to z through (CX, CY); radius r(t) = R0 + UR t
-// with t = (step - step at creation) * dt (constant time step), or the value of an
+// with t = (step - S) * dt (constant time step; S default: the step at
+// creation), or the value of an
 // equal-style variable (its wall speed is then the finite difference of
 // r over the step). Particles are confined to its inside; zlo/zhi limit the
 // wall's extent (default unbounded). `base Z0` adds the plane z = Z0
