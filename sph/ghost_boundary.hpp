@@ -16,10 +16,27 @@
 // Periodic images copy the state of their source, shifted by the box length.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <vector>
 
 namespace sph {
+
+// Repulsive force per unit mass from the base plane (Monaghan 1994,
+// Lennard-Jones form), acting only on particles closer to the base than
+// r0 = dx/2, i.e. closer than the first lattice layer: a particle resting on
+// the base feels nothing. Backs up the ghosts where they cannot push: a
+// particle with (nearly) zero stress, at a flow front or after tension
+// cracking, gets no support from its ghost and would sink through the base.
+//   f_z = D ((r0/z)^12 - (r0/z)^4) / z,  z < r0
+inline double base_repulsion(double z, double D, double r0) {
+  if (!(z < r0) || D <= 0.0) return 0.0;
+  const double zz = std::max(z, 0.05 * r0);
+  const double q = r0 / zz;
+  const double q2 = q * q, q4 = q2 * q2;
+  return D * (q4 * q4 * q4 - q4) / zz;
+}
 
 struct MirrorTransform {
   double offset[3] = {0, 0, 0};

@@ -37,6 +37,8 @@ SolverParams solver_params(const collapse::Case& c, int threads) {
   p.gravity = c.gravity;
   p.base = s.base == collapse::SlipCondition::free_slip ? GhostBoundary::Base::free_slip
                                                        : GhostBoundary::Base::no_slip;
+  p.base_repulsion_D = 5.0 * c.gravity * c.geometry.h_i;
+  p.base_repulsion_r0 = 0.25 * s.dx;
   p.wall = c.wall.kind == collapse::WallKind::expanding_cylinder;
   p.wall_free_slip = s.wall_slip == collapse::SlipCondition::free_slip;
   p.t_max_expected = c.run.t_max;

@@ -183,6 +183,9 @@ struct RatesKernel {
             if (r2 >= supp2) continue;
             const double F = kern.F(std::sqrt(r2));
             const double gx = F * dx, gy = F * dy, gz = F * dz;
+            // Relative velocity; free slip keeps only its normal part.
+            // (Dropping the separating part from the strain rate, a
+            // unilateral wall, was tried: it made the demo columns blow up.)
             double ux = vxi - ev[3 * j], uy = vyi - ev[3 * j + 1], uz = vzi - ev[3 * j + 2];
             if constexpr (FreeSlip) {
               const double nx = wn[3 * w], ny = wn[3 * w + 1], nz = wn[3 * w + 2];
@@ -289,6 +292,8 @@ struct UpdateKernel {
     const double wall_r = s.p_.wall ? s.wall_.radius(s.t_ + dt) : 0.0;
     const double wall_top = s.p_.wall_params.z_max;
     const double wall_speed = s.p_.wall_params.speed;
+    const double rep_D = s.p_.base_repulsion_D, rep_r0 = s.p_.base_repulsion_r0;
+    const double rho_min = s.p_.rho_min_fraction * s.p_.rho0;
 #pragma omp parallel num_threads(T)
     {
       const int t = omp_get_thread_num();
@@ -297,7 +302,9 @@ struct UpdateKernel {
       double plastic_power = 0.0, vmax2 = 0.0, disp2 = 0.0, bad = 0.0, corrections = 0.0;
       double rate[6];
       for (long i = b; i < e; ++i) {
-        const double ax = acc[3 * i], ay = acc[3 * i + 1], az = acc[3 * i + 2] - g;
+        const double zc = predictor ? s.pos_[3 * i + 2] : s.pos_h_[3 * i + 2];
+        const double ax = acc[3 * i], ay = acc[3 * i + 1],
+                     az = acc[3 * i + 2] - g + base_repulsion(zc, rep_D, rep_r0);
         if (predictor) {
           const double hdt = 0.5 * dt;
           dp.stress_rate<Plastic>(&s.sig_[6 * i], &L[9 * i], rate);
@@ -305,7 +312,7 @@ struct UpdateKernel {
           s.vel_h_[3 * i] = s.vel_[3 * i] + hdt * ax;
           s.vel_h_[3 * i + 1] = s.vel_[3 * i + 1] + hdt * ay;
           s.vel_h_[3 * i + 2] = s.vel_[3 * i + 2] + hdt * az;
-          s.rho_h_[i] = s.rho_[i] + hdt * drho[i];
+          s.rho_h_[i] = std::max(rho_min, s.rho_[i] + hdt * drho[i]);
           double* sh = &s.sig_h_[6 * i];
           for (int c = 0; c < 6; ++c) sh[c] = s.sig_[6 * i + c] + hdt * rate[c];
           if constexpr (Plastic) dp.return_map<Tension>(sh);
@@ -319,7 +326,12 @@ struct UpdateKernel {
           s.vel_[3 * i] += dt * ax;
           s.vel_[3 * i + 1] += dt * ay;
           s.vel_[3 * i + 2] += dt * az;
-          s.rho_[i] += dt * drho[i];
+          // Density (only the particle volume m/rho in this model) may not
+          // fall below rho_min: a thin spreading layer or a particle flying
+          // off would otherwise drain it by continuity (seen: rho0/100), and
+          // m/rho, sigma/rho^2 blow up. Below about 0.8 rho0 a granular
+          // material has lost contact anyway.
+          s.rho_[i] = std::max(rho_min, s.rho_[i] + dt * drho[i]);
           // Safety net (counted): no particle below the base, none through a
           // confining wall.
           if (s.pos_[3 * i + 2] < 0.0) {
@@ -382,10 +394,14 @@ struct UpdateKernel {
       std::vector<double>& rho = s.wall_.density();
       std::vector<double>& rho_h = s.wall_.density_half();
       const long nw = static_cast<long>(s.nw_);
+      // Wall particles never go below the reference density (as in
+      // DualSPHysics): material moving away would otherwise drain it and
+      // blow up m/rho in the velocity gradient of their neighbours.
+      const double r0 = s.p_.rho0;
       if (predictor)
-        for (long w = 0; w < nw; ++w) rho_h[w] = rho[w] + 0.5 * dt * wd[w];
+        for (long w = 0; w < nw; ++w) rho_h[w] = std::max(r0, rho[w] + 0.5 * dt * wd[w]);
       else
-        for (long w = 0; w < nw; ++w) rho[w] += dt * wd[w];
+        for (long w = 0; w < nw; ++w) rho[w] = std::max(r0, rho[w] + dt * wd[w]);
     }
     if (!predictor) {
       double pp = 0, vm = 0, d2 = 0, bad = 0;

@@ -34,6 +34,7 @@ struct SolverParams {
   KernelKind kernel = KernelKind::cubic_spline;
   double dx = 0, h = 0;
   double rho0 = 0, mass = 0;
+  double rho_min_fraction = 0.8;  // density floor (see UpdateKernel)
   double K = 0, G = 0;
   double alpha_phi = 0, k_c = 0, sin_psi = 0;
   bool plastic = true, tension_treatment = true;
@@ -42,6 +43,8 @@ struct SolverParams {
   double cfl = 0.2;
   double gravity = 9.81;
   GhostBoundary::Base base = GhostBoundary::Base::no_slip;
+  double base_repulsion_D = 0.0;  // m^2/s^2 (0: off), see base_repulsion()
+  double base_repulsion_r0 = 0.0; // m
   bool periodic_x = false, periodic_y = false;  // box [0, L) (tests)
   double Lx = 0, Ly = 0;
   bool wall = false;
