@@ -89,6 +89,7 @@ struct RatesKernel {
         const double Txx = Ti[0], Tyy = Ti[1], Tzz = Ti[2], Txy = Ti[3], Txz = Ti[4], Tyz = Ti[5];
         double ax = 0, ay = 0, az = 0, dr = 0;
         double l0 = 0, l1 = 0, l2 = 0, l3 = 0, l4 = 0, l5 = 0, l6 = 0, l7 = 0, l8 = 0;
+        double mirror_i = 0.0;
         const int* nb = list + begin[i];
         const int cm = s.pl_.n_mat[i], cg = s.pl_.n_mirror[i], cw = s.pl_.n_wall[i];
         // material-material, each pair once
@@ -166,6 +167,7 @@ struct RatesKernel {
           const double fz = m * (sxz * gx + syz * gy + szz * gz);
           az += fz;
           mirror_fz += fz;
+          mirror_i += fz;
           dr += m * ug;
           const double cj = m * einv[j];
           l0 -= cj * ux * gx; l1 -= cj * ux * gy; l2 -= cj * ux * gz;
@@ -173,6 +175,7 @@ struct RatesKernel {
           l6 -= cj * uz * gx; l7 -= cj * uz * gy; l8 -= cj * uz * gz;
         }
         nb += cg;
+        s.mirror_az_[i] = mirror_i;
         if constexpr (Wall) {
           // dynamic boundary particles: isotropic pressure, prescribed motion
           for (int k = 0; k < cw; ++k) {
@@ -294,6 +297,8 @@ struct UpdateKernel {
     const double wall_speed = s.p_.wall_params.speed;
     const double rep_D = s.p_.base_repulsion_D, rep_r0 = s.p_.base_repulsion_r0;
     const double rho_min = s.p_.rho_min_fraction * s.p_.rho0;
+    const double mu_base = s.p_.base_friction;
+    const double fric_layer = s.p_.dx;
 #pragma omp parallel num_threads(T)
     {
       const int t = omp_get_thread_num();
@@ -303,8 +308,23 @@ struct UpdateKernel {
       double rate[6];
       for (long i = b; i < e; ++i) {
         const double zc = predictor ? s.pos_[3 * i + 2] : s.pos_h_[3 * i + 2];
-        const double ax = acc[3 * i], ay = acc[3 * i + 1],
-                     az = acc[3 * i + 2] - g + base_repulsion(zc, rep_D, rep_r0);
+        const double rep = base_repulsion(zc, rep_D, rep_r0);
+        double ax = acc[3 * i], ay = acc[3 * i + 1];
+        const double az = acc[3 * i + 2] - g + rep;
+        if (mu_base > 0.0 && zc < fric_layer) {
+          // Coulomb friction of the rough base on the first layer, with the
+          // normal force its ghosts and the repulsion exert on it: what
+          // stops particles that carry (almost) no stress, which the
+          // stress-based no-slip ghosts cannot hold.
+          const double nrm = s.mirror_az_[i] + rep;
+          const double* vv = predictor ? &s.vel_[3 * i] : &s.vel_h_[3 * i];
+          const double vt = std::sqrt(vv[0] * vv[0] + vv[1] * vv[1]);
+          if (nrm > 0.0 && vt > 0.0) {
+            const double f = std::min(mu_base * nrm, (predictor ? 2.0 : 1.0) * vt / dt) / vt;
+            ax -= f * vv[0];
+            ay -= f * vv[1];
+          }
+        }
         if (predictor) {
           const double hdt = 0.5 * dt;
           dp.stress_rate<Plastic>(&s.sig_[6 * i], &L[9 * i], rate);
@@ -486,6 +506,7 @@ void Solver::set_particles(const std::vector<double>& pos, const std::vector<dou
   ref_pos_ = pos_;
   sr2_.resize(6 * n_);
   inv_rho_.resize(n_);
+  mirror_az_.assign(n_, 0.0);
   tacc_.assign(threads_, std::vector<double>(3 * n_));
   tdrho_.assign(threads_, std::vector<double>(n_));
   tL_.assign(threads_, std::vector<double>(9 * n_));

@@ -45,6 +45,7 @@ struct SolverParams {
   GhostBoundary::Base base = GhostBoundary::Base::no_slip;
   double base_repulsion_D = 0.0;  // m^2/s^2 (0: off), see base_repulsion()
   double base_repulsion_r0 = 0.0; // m
+  double base_friction = 0.0;     // Coulomb coefficient of the base on the first layer (0: off)
   bool periodic_x = false, periodic_y = false;  // box [0, L) (tests)
   double Lx = 0, Ly = 0;
   bool wall = false;
@@ -154,7 +155,7 @@ class Solver {
   std::vector<double> acc_, drho_, L_, lambda_dot_;
   std::vector<std::vector<double>> tacc_, tdrho_, tL_, twdrho_;
   std::vector<double> wdrho_;
-  std::vector<double> sr2_, inv_rho_;  // sigma/rho^2, 1/rho of the stage
+  std::vector<double> sr2_, inv_rho_, mirror_az_;  // sigma/rho^2, 1/rho of the stage
   // extras: mirror [0, nm), wall [nm, nm + nw)
   std::vector<int> msrc_;
   std::vector<uint8_t> mxf_;
