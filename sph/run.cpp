@@ -261,9 +261,12 @@ RunResult run_case(const collapse::Case& c, const RunOptions& opt) {
     out->update_progress(solver.steps(), res.particles, elapsed());
     out->set_status(collapse::RunStatus::diverged, message);
   } else {
-    // resumable: the checkpoint holds the state reached (rows and frames
-    // written so far are kept).
-    write_checkpoint(ckpt, rc, solver);
+    // Resumable. On a signal the checkpoint is brought up to the state
+    // reached (a resumed run then differs from an uninterrupted one by
+    // round-off only: its first neighbour build reorders the particles); a
+    // step limit acts like a kill: --resume continues from the last periodic
+    // checkpoint and reproduces the uninterrupted run exactly.
+    if (collapse::interrupt_requested()) write_checkpoint(ckpt, rc, solver);
     out->update_progress(solver.steps(), res.particles, elapsed());
     out->set_status(collapse::RunStatus::interrupted, message);
   }

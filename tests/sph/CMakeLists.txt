@@ -7,6 +7,8 @@ foreach(t kernels drucker_prager elastic_wave column_rest collapse resume)
   add_executable(test_sph_${t} test_${t}.cpp)
   target_link_libraries(test_sph_${t} PRIVATE sph_core GTest::gtest_main)
   target_compile_definitions(test_sph_${t} PRIVATE COLLAPSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(test_sph_${t} PRIVATE ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(test_sph_${t} PRIVATE ${HDF5_C_LIBRARIES})
   add_test(NAME sph.${t} COMMAND test_sph_${t})
   set_tests_properties(sph.${t} PROPERTIES LABELS sph TIMEOUT 300
     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
