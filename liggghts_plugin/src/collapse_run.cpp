@@ -274,6 +274,7 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
       {"mu", fmt(p.mu)},
       {"mu_wall", fmt(p.mu_wall)},
       {"mu_pack", "0"},
+      {"e_pack", fmt(std::min(p.restitution, 0.5))},
       {"rotres", fmt(p.rotational_resistance)},
       {"tallies", p.tallies ? "on" : "off"},
       {"skin", fmt(0.1 * d)},
