@@ -127,7 +127,7 @@ class GhostBoundary {
       }
       erho[k] = rho[s];
       for (int c = 0; c < 6; ++c) esig[6 * k + c] = t.ssign[c] * sig[6 * s + c];
-      if (t.psign[2] < 0 && !getenv("SPH_NO_CORR")) esig[6 * k + 2] -= 2.0 * rho[s] * gravity_ * pos[3 * s + 2];
+      if (t.psign[2] < 0) esig[6 * k + 2] -= 2.0 * rho[s] * gravity_ * pos[3 * s + 2];
     }
   }
 

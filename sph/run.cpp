@@ -37,7 +37,7 @@ SolverParams solver_params(const collapse::Case& c, int threads) {
   p.gravity = c.gravity;
   p.base = s.base == collapse::SlipCondition::free_slip ? GhostBoundary::Base::free_slip
                                                        : GhostBoundary::Base::no_slip;
-  p.base_repulsion_D = getenv("SPH_NO_REP") ? 0.0 : 5.0 * c.gravity * c.geometry.h_i;
+  p.base_repulsion_D = 5.0 * c.gravity * c.geometry.h_i;
   p.base_repulsion_r0 = 0.25 * s.dx;
   // rough (no-slip) base: Coulomb friction tan(phi); free slip: none
   p.base_friction = s.base == collapse::SlipCondition::no_slip ? std::tan(s.friction_angle * M_PI / 180.0) : 0.0;
