@@ -502,18 +502,15 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
 
   Gathered g = gather(L.lmp);
   if (me == 0) {
-    double hc, rf, rm, zm;
-    deposit(g, d, hc, rf, rm, zm);
+    // The deposit metrics (h_f, r_f, ...) are defined once, in
+    // scripts/collapse/metrics.py; the run records only what it knows.
+    (void)g;
     out->set_attribute("settled", settled ? 1.0 : 0.0);
     out->set_attribute("t_f", settled ? t_f : L.time());
-    out->set_attribute("h_f", hc);
-    out->set_attribute("r_f", rf);
-    out->set_attribute("r_f_max", rm);
     out->update_progress(L.step(), particles, wall_seconds());
     out->set_status(status, message);
     std::cerr << "liggghts-collapse: " << to_string(status) << (settled ? " (settled)" : "")
-              << " at t = " << L.time() << " s, h_f/r_i = " << hc / r_i
-              << ", r_f/r_i = " << rf / r_i << "; output " << out->path() << "\n";
+              << " at t = " << L.time() << " s; output " << out->path() << "\n";
   }
   return status == RunStatus::completed ? 0 : 1;
 }

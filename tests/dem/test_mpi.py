@@ -7,9 +7,14 @@ import shutil
 import subprocess
 import tempfile
 
+import sys
+
 import h5py
 import numpy as np
 import demtest as T
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from collapse.metrics import run_metrics  # noqa: E402  (the one definition of h_f and r_f)
 
 case = os.path.join(os.path.dirname(os.path.abspath(__file__)), "cases", "mpi_column.toml")
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
@@ -29,14 +34,15 @@ for np_ in (1, 2):
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     with h5py.File(os.path.join(out, "dem.h5")) as f:
         s = f["series"]
-        res[np_] = dict(settled=f.attrs["settled"], h_f=f.attrs["h_f"], r_f=f.attrs["r_f"], n=int(f.attrs["particles"]),
+        m = run_metrics(os.path.join(out, "dem.h5"), with_history=False)
+        res[np_] = dict(settled=f.attrs["settled"], h_f=m["h_f"], r_f=m["r_f"], n=int(f.attrs["particles"]),
                         budget=s["energy_balance"][:], ep0=s["potential_energy"][0])
 fails = []
 T.check("np1 settled", res[1]["settled"], 1.0, 0.0, fails)
 T.check("np2 settled", res[2]["settled"], 1.0, 0.0, fails)
 T.check("particles np2 = np1", res[2]["n"], res[1]["n"], 0.0, fails)
 T.check("final centre height np2 vs np1", res[2]["h_f"], res[1]["h_f"], 0.02, fails)
-T.check("runout (99th percentile) np2 vs np1", res[2]["r_f"], res[1]["r_f"], 0.02, fails)
+T.check("runout np2 vs np1", res[2]["r_f"], res[1]["r_f"], 0.02, fails)
 for k in (1, 2):
     b = res[k]["budget"]
     T.check_le("np%d: budget drift / E_p(0)" % k, float(np.max(np.abs(b - b[0]))) / res[k]["ep0"], 0.01, fails)
