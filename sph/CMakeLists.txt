@@ -8,3 +8,6 @@ target_compile_options(sph_core PRIVATE -O3 -march=native)
 
 add_executable(sph main.cpp)
 target_link_libraries(sph PRIVATE sph_core)
+
+add_executable(sph_bench bench_main.cpp)
+target_link_libraries(sph_bench PRIVATE sph_core)

@@ -822,6 +822,31 @@ bool Solver::step(double dt) {
   return true;
 }
 
+long Solver::listed_pairs() const {
+  long n = 0;
+  for (const auto& l : pl_.lists) n += static_cast<long>(l.size());
+  return n;
+}
+
+long Solver::interacting_pairs() const {
+  const double s2 = support_ * support_;
+  long cnt = 0;
+  for (int t = 0; t < threads_ && t < static_cast<int>(pl_.lists.size()); ++t) {
+    const std::vector<int>& list = pl_.lists[t];
+    for (long i = pl_.range[t]; i < pl_.range[t + 1]; ++i) {
+      const int* nb = list.data() + pl_.begin[i];
+      const int cm = pl_.n_mat[i], ce = pl_.n_mirror[i] + pl_.n_wall[i];
+      for (int k = 0; k < cm + ce; ++k) {
+        const int j = nb[k];
+        const double* q = k < cm ? &pos_[3 * j] : &epos_[3 * j];
+        const double dx = pos_[3 * i] - q[0], dy = pos_[3 * i + 1] - q[1], dz = pos_[3 * i + 2] - q[2];
+        cnt += dx * dx + dy * dy + dz * dz < s2;
+      }
+    }
+  }
+  return cnt;
+}
+
 // ---------------------------------------------------------------- checkpoint
 namespace {
 const char kMagic[8] = {'S', 'P', 'H', 'C', 'K', 'P', '0', '1'};

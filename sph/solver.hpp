@@ -113,6 +113,10 @@ class Solver {
   double wall_clearance() const;
   const Diverged& divergence() const { return div_; }
   long pairs_processed() const { return pairs_processed_; }
+  // Entries of the current pair lists (candidates within the search radius)
+  // and, of those, pairs within the kernel support (interacting).
+  long listed_pairs() const;
+  long interacting_pairs() const;
   long neighbour_builds() const { return builds_; }
   // Positions put back above the base or inside the wall (safety net).
   long corrections() const { return corrections_; }
