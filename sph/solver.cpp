@@ -217,6 +217,8 @@ struct RatesKernel {
             ax += fx;
             ay += fy;
             az += fz;
+            // work of the wall particles' forces on the material (F . v_i;
+            // F . v_wall was tried: the budget closes worse)
             wall_power += m * (fx * vxi + fy * vyi + fz * vzi);
             dr += m * ug;
             wdrho[w] += m * ug;
@@ -305,6 +307,7 @@ struct UpdateKernel {
       long b, e;
       thread_range(n, T, t, b, e);
       double plastic_power = 0.0, vmax2 = 0.0, disp2 = 0.0, bad = 0.0, corrections = 0.0;
+      double base_fric_power = 0.0;
       double rate[6];
       for (long i = b; i < e; ++i) {
         const double zc = predictor ? s.pos_[3 * i + 2] : s.pos_h_[3 * i + 2];
@@ -323,6 +326,7 @@ struct UpdateKernel {
             const double f = std::min(mu_base * nrm, (predictor ? 2.0 : 1.0) * vt / dt) / vt;
             ax -= f * vv[0];
             ay -= f * vv[1];
+            if (!predictor) base_fric_power += m * f * vt * vt;
           }
         }
         if (predictor) {
@@ -402,7 +406,7 @@ struct UpdateKernel {
           bad += v2 + s.rho_[i] + sg[0] + sg[1] + sg[2] + sg[3] + sg[4] + sg[5];
         }
       }
-      part[5 * t] = plastic_power;
+      part[5 * t] = plastic_power + base_fric_power;
       part[5 * t + 1] = vmax2;
       part[5 * t + 2] = disp2;
       part[5 * t + 3] = bad;
