@@ -45,6 +45,7 @@ class DynamicBoundaryCrespo2007 {
     rho_.reserve(cap);
     rho_half_.reserve(cap);
     scratch_.reserve(cap);
+    cs_.reserve(2 * cap / std::max(1, nz_) + 16);
     update_rings(0.0, true);
   }
 
@@ -67,7 +68,8 @@ class DynamicBoundaryCrespo2007 {
     for (int l = 0; l < p_.layers; ++l)
       if (ring_count(r, l) != n_theta_[l]) changed = true;
     if (!changed) return false;
-    std::vector<int> old_n = n_theta_;  // small (layers entries)
+    old_n_ = n_theta_;  // (layers entries)
+    const std::vector<int>& old_n = old_n_;
     scratch_ = rho_;
     long total = 0;
     for (int l = 0; l < p_.layers; ++l) {
@@ -90,20 +92,29 @@ class DynamicBoundaryCrespo2007 {
       old_base += old_n[l];
     }
     rho_half_ = rho_;
+    // directions of the particles of each ring (layers staggered by half a spacing)
+    cs_.resize(2 * total);
+    long ring = 0;
+    for (int l = 0; l < p_.layers; ++l) {
+      const double shift = (l % 2) ? 0.5 : 0.0;
+      for (int k = 0; k < n_theta_[l]; ++k, ++ring) {
+        const double th = 2.0 * M_PI * (k + shift) / n_theta_[l];
+        cs_[2 * ring] = std::cos(th);
+        cs_[2 * ring + 1] = std::sin(th);
+      }
+    }
     return true;
   }
 
   // Positions, velocities and outward normals at time t.
   void kinematics(double t, double* pos, double* vel, double* normal) const {
     const double r = radius(t);
-    long idx = 0;
+    long idx = 0, ring = 0;
     for (int l = 0; l < p_.layers; ++l) {
       const double R = r + (l + 0.5) * p_.dx;
       const int n = n_theta_[l];
-      const double shift = (l % 2) ? 0.5 : 0.0;  // stagger the layers
-      for (int k = 0; k < n; ++k) {
-        const double th = 2.0 * M_PI * (k + shift) / n;
-        const double c = std::cos(th), s = std::sin(th);
+      for (int k = 0; k < n; ++k, ++ring) {
+        const double c = cs_[2 * ring], s = cs_[2 * ring + 1];
         for (int iz = 0; iz < nz_; ++iz, ++idx) {
           pos[3 * idx] = R * c;
           pos[3 * idx + 1] = R * s;
@@ -128,7 +139,20 @@ class DynamicBoundaryCrespo2007 {
   const std::vector<double>& density() const { return rho_; }
   const std::vector<int>& ring_counts() const { return n_theta_; }
   void set_state(const std::vector<int>& n_theta, const std::vector<double>& rho) {
+    // rebuild the rings for these counts, then take the densities
     n_theta_ = n_theta;
+    long total = 0;
+    for (int n : n_theta_) total += n;
+    cs_.resize(2 * total);
+    long ring = 0;
+    for (int l = 0; l < p_.layers; ++l) {
+      const double shift = (l % 2) ? 0.5 : 0.0;
+      for (int k = 0; k < n_theta_[l]; ++k, ++ring) {
+        const double th = 2.0 * M_PI * (k + shift) / n_theta_[l];
+        cs_[2 * ring] = std::cos(th);
+        cs_[2 * ring + 1] = std::sin(th);
+      }
+    }
     rho_ = rho;
     rho_half_ = rho;
   }
@@ -142,7 +166,8 @@ class DynamicBoundaryCrespo2007 {
   }
   Params p_;
   int nz_ = 0;
-  std::vector<int> n_theta_;
+  std::vector<int> n_theta_, old_n_;
+  std::vector<double> cs_;
   std::vector<double> rho_, rho_half_, scratch_;
 };
 
