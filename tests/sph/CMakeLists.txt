@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Tests of the SPH solver (CTest label `sph`).
-foreach(t kernels drucker_prager elastic_wave column_rest collapse resume divergence)
+foreach(t kernels drucker_prager elastic_wave column_rest collapse resume divergence signal)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.cpp)
     continue()
   endif()
@@ -9,6 +9,8 @@ foreach(t kernels drucker_prager elastic_wave column_rest collapse resume diverg
   target_compile_definitions(test_sph_${t} PRIVATE COLLAPSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(test_sph_${t} PRIVATE ${HDF5_INCLUDE_DIRS})
   target_link_libraries(test_sph_${t} PRIVATE ${HDF5_C_LIBRARIES})
+  target_compile_definitions(test_sph_${t} PRIVATE SPH_EXE="$<TARGET_FILE:sph>")
+  add_dependencies(test_sph_${t} sph)
   add_test(NAME sph.${t} COMMAND test_sph_${t})
   set_tests_properties(sph.${t} PROPERTIES LABELS sph TIMEOUT 300
     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
