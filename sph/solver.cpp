@@ -199,27 +199,29 @@ struct RatesKernel {
             }
             const double ug = ux * gx + uy * gy + uz * gz;
             const double pj = wsr2[2 * w], pzj = wsr2[2 * w + 1];
-            double sxx = Txx + pj, syy = Tyy + pj, szz = Tzz + pzj;
+            double Pi = 0.0;
             if constexpr (AV) {
               const double ur = ux * dx + uy * dy + uz * dz;
               if (ur < 0.0) {
                 const double mu = h * ur / (r2 + eta2);
-                const double Pi = (-av_a * mu + av_b * mu * mu) * 2.0 / (rhoi + erho[j]);
-                sxx -= Pi;
-                syy -= Pi;
-                szz -= Pi;
+                Pi = (-av_a * mu + av_b * mu * mu) * 2.0 / (rhoi + erho[j]);
                 av_power += m * m * Pi * ug;
               }
             }
-            const double fx = m * (sxx * gx + Txy * gy + Txz * gz);
-            const double fy = m * (Txy * gx + syy * gy + Tyz * gz);
-            const double fz = m * (Txz * gx + Tyz * gy + szz * gz);
-            ax += fx;
-            ay += fy;
-            az += fz;
-            // work of the wall particles' forces on the material (F . v_i;
-            // F . v_wall was tried: the budget closes worse)
-            wall_power += m * (fx * vxi + fy * vyi + fz * vzi);
+            // force on i: own stress part, wall pressure part, viscosity
+            const double fix = m * ((Txx - Pi) * gx + Txy * gy + Txz * gz);
+            const double fiy = m * (Txy * gx + (Tyy - Pi) * gy + Tyz * gz);
+            const double fiz = m * (Txz * gx + Tyz * gy + (Tzz - Pi) * gz);
+            const double fwx = m * pj * gx, fwy = m * pj * gy, fwz = m * pzj * gz;
+            ax += fix + fwx;
+            ay += fiy + fwy;
+            az += fiz + fwz;
+            // Work of the wall on the material, consistent with the energy
+            // budget: the own-stress and viscous parts of the force do work
+            // at the wall's (effective) velocity v_i - u (the rest is stress
+            // power and viscous dissipation), the wall's pressure part at v_i.
+            wall_power += m * ((fix * (vxi - ux) + fiy * (vyi - uy) + fiz * (vzi - uz)) +
+                               (fwx * vxi + fwy * vyi + fwz * vzi));
             dr += m * ug;
             wdrho[w] += m * ug;
             const double cj = m * einv[j];
