@@ -241,10 +241,12 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
   const double rho = p.density * p.density_scale;
   const double E_pi = p.potential_energy;
   const long n = p.n_particles;
-  // insertion region: loose (volume fraction 0.25) above the base
+  // insertion region above the base, at volume fraction ins_fraction
+  // (random placement without overlap): the denser, the shorter the fall
+  const double ins_fraction = 0.25;
   const double ins_r = r_i - 0.5 * d * 1.01;
   const double vp = M_PI / 6 * d * d * d;
-  const double ins_h = n * vp / (0.25 * M_PI * ins_r * ins_r);
+  const double ins_h = n * vp / (ins_fraction * M_PI * ins_r * ins_r);
   const double ins_zlo = 0.5 * d, ins_zhi = ins_zlo + ins_h;
   const double wall_speed = c.wall.kind == WallKind::expanding_cylinder ? c.wall.speed : 0.0;
   const double runout_guess = std::max(4.0 * r_i, r_i + 1.5 * wall_speed * c.run.t_max + 2 * r_i);
@@ -275,6 +277,10 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
       {"mu_wall", fmt(p.mu_wall)},
       {"mu_pack", "0"},
       {"e_pack", fmt(std::min(p.restitution, 0.5))},
+      // the packing's own step: 0.08 t_c (stable limit 0.1 t_c) unless the
+      // case's is longer (the packing is an initial state at rest: its time
+      // accuracy does not matter, only the resting state does)
+      {"dt_pack", fmt(std::max(p.dt, 0.8 * p.dt_stable))},
       {"rotres", fmt(p.rotational_resistance)},
       {"tallies", p.tallies ? "on" : "off"},
       {"skin", fmt(0.1 * d)},
@@ -298,6 +304,8 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
   key += "pack.in=" + std::to_string(std::hash<std::string>{}(read_text(scripts_dir + "/pack.in") +
                                                                read_text(scripts_dir + "/common.in")));
   key += "\nbox_r=" + fmt(box_r) + "\n";
+  // the packing procedure of this driver (change the tag when it changes)
+  key += "procedure=mu_pack search v2, target " + fmt(p.porosity) + "\n";
   for (size_t i = 1; i + 2 < liggghts_args.size(); ++i)  // -var overrides
     if (!strcmp(liggghts_args[i], "-var") || !strcmp(liggghts_args[i], "-v"))
       key += std::string("-var ") + liggghts_args[i + 1] + "=" + liggghts_args[i + 2] + "\n";
@@ -327,35 +335,150 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
   double porosity = 0, h_pack = 0;
   if (!reuse) {
     if (me == 0) std::cerr << "liggghts-collapse: packing " << n << " spheres\n";
-    Instance L(liggghts_args, out_dir + "/log.packing.liggghts", vars);
-    L.file(scripts_dir + "/pack.in");
-    const long natoms = static_cast<long>(L.lmp->atom->natoms);
-    if (natoms != n && me == 0)
-      std::cerr << "warning: inserted " << natoms << " of " << n << " spheres\n";
+    // One packing with friction mu_pack (pair and walls) during the settling;
+    // returns the porosity and writes the restart file `file`.
     const double t_fall = std::sqrt(2 * ins_zhi / c.gravity);
-    const long chunk = std::max(1L, static_cast<long>(std::lround(0.01 / p.dt)));
-    const double t_min = 2 * t_fall, t_max_pack = std::max(1.0, 40 * t_fall);
-    while (true) {
-      L.cmd("run " + std::to_string(chunk) + " pre no post no");
-      const double ke = L.fv("eb", 1) + L.fv("eb", 2);
-      const double t = L.time();
-      if ((t > t_min && ke < 0.1 * c.run.settle_ke_fraction * E_pi) || t > t_max_pack) break;
+    long n_packed = n;
+    auto pack_once = [&](double mu_pack, const std::string& file, double& phi, double& h,
+                         double& t_pack) {
+      Vars v = vars;
+      for (auto& kv : v)
+        if (kv.first == "mu_pack") kv.second = fmt(mu_pack);
+      Instance L(liggghts_args, out_dir + "/log.packing.liggghts", v);
+      L.file(scripts_dir + "/pack.in");
+      const long natoms = static_cast<long>(L.lmp->atom->natoms);
+      if (natoms != n && me == 0)
+        std::cerr << "warning: inserted " << natoms << " of " << n << " spheres\n";
+      n_packed = natoms;
+      const double dtp = L.lmp->update->dt;
+      const long chunk = std::max(1L, static_cast<long>(std::lround(0.01 / dtp)));
+      // by t_fall the highest sphere has reached the pile (it falls from
+      // ins_zhi); from then on the kinetic energy decides
+      const double t_min = t_fall, t_max_pack = std::max(1.0, 40 * t_fall);
+      while (true) {
+        L.cmd("run " + std::to_string(chunk) + " pre no post no");
+        const double ke = L.fv("eb", 1) + L.fv("eb", 2);
+        const double t = L.time();
+        if ((t > t_min && ke < 0.1 * c.run.settle_ke_fraction * E_pi) || t > t_max_pack) break;
+      }
+      t_pack = L.time();
+      L.cmd("write_restart " + file);
+      Gathered g = gather(L.lmp);
+      double buf[2] = {0, 0};
+      if (me == 0) {
+        double hc, rf, rm, zm;
+        deposit(g, d, hc, rf, rm, zm);
+        buf[1] = 2 * zm;  // uniform column: mean centre height = h/2
+        buf[0] = 1 - g.n * vp / (M_PI * r_i * r_i * buf[1]);
+      }
+      MPI_Bcast(buf, 2, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+      phi = buf[0];
+      h = buf[1];
+    };
+    // The packing friction is the control: mu_pack = 0 gives the densest
+    // column this pouring makes; friction during the settling loosens it.
+    // Regula falsi (Illinois) on mu_pack in [0, mu_pack_max] until
+    // |porosity - target| <= packing_tolerance; every try starts from the
+    // same insertion (same seeds), so the result is reproducible. A
+    // -var mu_pack MU fixes the friction (one packing, no search).
+    const double target = p.porosity;
+    const double tol = 0.004;
+    const double mu_max = 0.5;
+    const int max_tries = 6;
+    bool fixed_mu = false;
+    double mu_fixed = 0;
+    for (size_t i = 1; i + 2 < liggghts_args.size(); ++i)
+      if ((!strcmp(liggghts_args[i], "-var") || !strcmp(liggghts_args[i], "-v")) &&
+          !strcmp(liggghts_args[i + 1], "mu_pack")) {
+        fixed_mu = true;
+        mu_fixed = atof(liggghts_args[i + 2]);
+      }
+    const std::string packfile = out_dir + "/packing.restart";
+    const std::string tryfile = out_dir + "/packing.try.restart";
+    struct Try { double mu, phi, h, t; };
+    std::vector<Try> tries;
+    double best_err = 1e300;
+    Try best{0, 0, 0, 0};
+    auto attempt = [&](double mu) {
+      Try t{mu, 0, 0, 0};
+      pack_once(mu, tryfile, t.phi, t.h, t.t);
+      tries.push_back(t);
+      if (me == 0)
+        std::cerr << "liggghts-collapse: packing with mu_pack " << mu << ": porosity " << t.phi
+                  << " (target " << target << ")\n";
+      const double err = std::fabs(t.phi - target);
+      if (err < best_err) {
+        best_err = err;
+        best = t;
+        if (me == 0) std::rename(tryfile.c_str(), packfile.c_str());
+      }
+      MPI_Barrier(MPI_COMM_WORLD);
+      return t;
+    };
+    if (fixed_mu) {
+      attempt(mu_fixed);
+    } else {
+      // mu_pack = 0 first; if that is too dense, a first guess from the
+      // slope d(porosity)/d(mu_pack) ~ 0.3 measured near 0 on the demo and
+      // stability columns, then secant steps, regula falsi (Illinois) once
+      // the target is bracketed; mu_pack stays in [0, mu_max].
+      Try a = attempt(0.0);
+      if (a.phi < target - tol) {
+        Try lo = a, hi{-1, 0, 0, 0};
+        double mu = std::min(mu_max, std::max(0.01, (target - a.phi) / 0.3));
+        int side = 0;
+        double flo = lo.phi - target, fhi = 0;
+        while (static_cast<int>(tries.size()) < max_tries && best_err > tol) {
+          Try t = attempt(mu);
+          const double ft = t.phi - target;
+          if (hi.mu < 0 && ft > 0) {
+            hi = t;
+            fhi = ft;
+          } else if (hi.mu < 0) {
+            // not bracketed yet: secant through the last two dense tries
+            const Try& q = tries[tries.size() - 2];
+            const double slope = (t.phi - q.phi) / (t.mu - q.mu);
+            lo = t;
+            flo = ft;
+            if (t.mu >= mu_max) break;
+            mu = slope > 0.05 ? t.mu + (target - t.phi) / slope : 2 * t.mu;
+            mu = std::min(mu_max, std::max(mu, 1.1 * t.mu));
+            continue;
+          } else if (ft < 0) {
+            lo = t; flo = ft;
+            if (side == -1) fhi *= 0.5;
+            side = -1;
+          } else {
+            hi = t; fhi = ft;
+            if (side == 1) flo *= 0.5;
+            side = 1;
+          }
+          mu = (lo.mu * fhi - hi.mu * flo) / (fhi - flo);
+          const double w = hi.mu - lo.mu;
+          mu = std::min(std::max(mu, lo.mu + 0.05 * w), hi.mu - 0.05 * w);
+        }
+      }
     }
-    L.cmd("write_restart " + out_dir + "/packing.restart");
-    Gathered g = gather(L.lmp);
+    if (me == 0) std::remove(tryfile.c_str());
+    porosity = best.phi;
+    h_pack = best.h;
     if (me == 0) {
-      double hc, rf, rm, zm;
-      deposit(g, d, hc, rf, rm, zm);
-      h_pack = 2 * zm;  // uniform column: mean centre height = h/2
-      porosity = 1 - g.n * vp / (M_PI * r_i * r_i * h_pack);
+      if (best_err > 0.01)
+        std::cerr << "warning: packing porosity " << porosity << " is not within 0.01 of the target "
+                  << target << "\n";
       std::ofstream(keyfile) << key;
-      std::ofstream(out_dir + "/packing.json")
-          << "{\"particles\": " << g.n << ", \"porosity\": " << fmt(porosity)
-          << ", \"height\": " << fmt(h_pack) << ", \"h_i\": " << fmt(h_i)
-          << ", \"target_porosity\": " << fmt(p.porosity) << "}\n";
-      std::cerr << "liggghts-collapse: packing done: " << g.n << " spheres, porosity "
-                << porosity << " (target " << p.porosity << "), height " << h_pack
-                << " m (h_i " << h_i << " m)\n";
+      std::ofstream js(out_dir + "/packing.json");
+      js << "{\"particles\": " << n_packed << ", \"porosity\": " << fmt(porosity)
+         << ", \"height\": " << fmt(h_pack) << ", \"h_i\": " << fmt(h_i)
+         << ", \"target_porosity\": " << fmt(target) << ", \"mu_pack\": " << fmt(best.mu)
+         << ", \"settle_time\": " << fmt(best.t) << ", \"seed\": " << p.seed << ", \"tries\": [";
+      for (size_t i = 0; i < tries.size(); ++i)
+        js << (i ? ", " : "") << "{\"mu_pack\": " << fmt(tries[i].mu) << ", \"porosity\": "
+           << fmt(tries[i].phi) << "}";
+      js << "]}\n";
+      std::cerr << "liggghts-collapse: packing done: " << n_packed << " spheres, porosity "
+                << porosity << " (target " << target << ", mu_pack " << best.mu << "), height "
+                << h_pack << " m (h_i " << h_i << " m)\n";
     }
   } else if (me == 0) {
     if (!resume) std::cerr << "liggghts-collapse: reusing " << out_dir << "/packing.restart\n";
