@@ -62,8 +62,13 @@ def test_paper_counts_match_the_seed():
     """The paper cases give the seed's particle counts (physics.md section 1)."""
     n_sph = {a: load_case(SOURCE / f"cases/paper/a{a}.toml")["derived"]["sph"]["n_particles"] for a in ("0.55", "2.0")}
     n_dem = {a: load_case(SOURCE / f"cases/paper/a{a}.toml")["derived"]["dem"]["n_particles"] for a in ("0.55", "2.0")}
-    # seed: SPH 1884-6280, DEM 10000-40000 (about 10 700 and 39 000 at porosity 0.42)
-    assert abs(n_sph["0.55"] - 1884) / 1884 < 0.02 and abs(n_sph["2.0"] - 6280) / 6280 < 0.02
+    # seed: SPH 1884-6280, DEM 10000-40000 (about 10 700 and 39 000 at porosity 0.42).
+    # At a = 2.0 dx = r_i/10 gives 20 layers of 316: the seed's 6280. At
+    # a = 0.55 the seed's 1884 (6 layers of r_i/10 = 3.4 mm) does not fit
+    # h_i = 3.12 mm; the case uses dx = h_i/6 so that the lattice fills the
+    # column (test_sph_lattice_fills_the_column), 2256 particles.
+    assert abs(n_sph["2.0"] - 6280) / 6280 < 0.02
+    assert 1884 <= n_sph["0.55"] <= 1.2 * 1884
     assert abs(n_dem["0.55"] - 10700) / 10700 < 0.02 and abs(n_dem["2.0"] - 39000) / 39000 < 0.02
 
 
@@ -91,3 +96,16 @@ def test_derived_formulas():
     qs = c["wall"]["speed"] * 3.2e-4 / (r * math.sqrt(9.81 * h))
     assert qs == pytest.approx(5e-4, rel=1e-12)
     assert d["sph"]["potential_energy"] == pytest.approx(1540 * 9.81 * d["volume"] * h / 2, rel=1e-14)
+
+
+@pytest.mark.parametrize("case", CASES, ids=lambda p: p.relative_to(SOURCE / "cases").as_posix())
+def test_sph_lattice_fills_the_column(case):
+    """The SPH lattice's layers span h_i (within dx/10): a column short by a
+    fraction of a layer would start with less potential energy than the
+    DEM column it is compared with."""
+    c = load_case(case)
+    dx, h_i = c["sph"]["dx"], c["geometry"]["h_i"]
+    layers = math.floor(h_i / dx + 0.5)
+    per_layer = c["derived"]["sph"]["n_particles"] / layers
+    assert per_layer == int(per_layer)
+    assert abs(layers * dx - h_i) <= 0.1 * dx, f"{layers} layers of {dx} m span {layers * dx} m, h_i = {h_i} m"
