@@ -299,7 +299,8 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
   std::string key;
   for (auto& kv : vars)
     if (kv.first != "scripts" && kv.first != "packfile" && kv.first != "wall_speed" &&
-        kv.first != "wall_kind" && kv.first != "wall_height" && kv.first != "box_r")
+        kv.first != "wall_kind" && kv.first != "wall_height" && kv.first != "box_r" &&
+        kv.first != "tallies")  // tallies do not change the packing
       key += kv.first + "=" + kv.second + "\n";
   key += "pack.in=" + std::to_string(std::hash<std::string>{}(read_text(scripts_dir + "/pack.in") +
                                                                read_text(scripts_dir + "/common.in")));

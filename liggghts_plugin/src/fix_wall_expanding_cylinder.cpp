@@ -65,6 +65,11 @@ FixWallExpandingCylinder::FixWallExpandingCylinder(LAMMPS* lmp, int narg, char**
     else if (strcmp(a, "e") == 0) { need(1); e = num(1); iarg += 2; }
     else if (strcmp(a, "mu") == 0) { need(1); mu = num(1); iarg += 2; }
     else if (strcmp(a, "tdamp") == 0) { need(1); tdamp = num(1); iarg += 2; }
+    else if (strcmp(a, "tallies") == 0) {
+      need(1);
+      tallies_ = !(strcmp(arg[iarg + 1], "off") == 0 || strcmp(arg[iarg + 1], "no") == 0);
+      iarg += 2;
+    }
     else error->all(FLERR, (std::string("fix ") + style + ": unknown keyword " + a).c_str());
   }
   if (cylinder_ && !have_radius) error->all(FLERR, "fix wall/expanding_cylinder: radius is required");
@@ -120,15 +125,6 @@ void FixWallExpandingCylinder::setup(int) { apply(false); }
 void FixWallExpandingCylinder::post_force(int) { apply(true); }
 
 void FixWallExpandingCylinder::apply(bool update_history) {
-  double** x = atom->x;
-  double** v = atom->v;
-  double** f = atom->f;
-  double** omega = atom->omega;
-  double** torque = atom->torque;
-  double* rad = atom->radius;
-  double* rmass = atom->rmass;
-  int* mask = atom->mask;
-  const int nlocal = atom->nlocal;
   const double dt = update->dt;
 
   if (cylinder_) {
@@ -142,11 +138,29 @@ void FixWallExpandingCylinder::apply(bool update_history) {
       wall_speed_ = rate_;
     }
   }
-  const double R = radius_;
-  const double uw = wall_speed_;
-
   tally_.reset_elastic();
   fr_cyl_ = fn_base_ = n_cyl_ = n_base_ = 0;
+  if (tallies_) {
+    contacts(update_history, tally_, radius_, wall_speed_);
+  } else {
+    collapse::contact::NoTally none;
+    contacts(update_history, none, radius_, wall_speed_);
+  }
+}
+
+template <class Tally>
+void FixWallExpandingCylinder::contacts(bool update_history, Tally& tally, const double R,
+                                        const double uw) {
+  double** x = atom->x;
+  double** v = atom->v;
+  double** f = atom->f;
+  double** omega = atom->omega;
+  double** torque = atom->torque;
+  double* rad = atom->radius;
+  double* rmass = atom->rmass;
+  int* mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
   double cached_m = -1, gamma = 0;
   ContactKinematics k;
   ContactResult res;
@@ -176,10 +190,10 @@ void FixWallExpandingCylinder::apply(bool update_history) {
         k.vrel[1] = v[i][1] - vwy;
         k.vrel[2] = v[i][2];
         k.cri = ri - delta;
-        law_.compute(k, gamma, sh, dt, update_history, res, tally_, 1.0);
+        law_.compute(k, gamma, sh, dt, update_history, res, tally, 1.0);
         f[i][0] += res.F[0]; f[i][1] += res.F[1]; f[i][2] += res.F[2];
         torque[i][0] += res.torque_i[0]; torque[i][1] += res.torque_i[1]; torque[i][2] += res.torque_i[2];
-        if (update_history) work_ += (res.F[0] * vwx + res.F[1] * vwy) * dt;
+        if (Tally::enabled && update_history) work_ += (res.F[0] * vwx + res.F[1] * vwy) * dt;
         fr_cyl_ += res.Fn;
         n_cyl_ += 1;
       } else {
@@ -194,7 +208,7 @@ void FixWallExpandingCylinder::apply(bool update_history) {
         k.deltan = delta;
         k.vrel[0] = v[i][0]; k.vrel[1] = v[i][1]; k.vrel[2] = v[i][2];
         k.cri = ri - delta;
-        law_.compute(k, gamma, sh, dt, update_history, res, tally_, 1.0);
+        law_.compute(k, gamma, sh, dt, update_history, res, tally, 1.0);
         f[i][0] += res.F[0]; f[i][1] += res.F[1]; f[i][2] += res.F[2];
         torque[i][0] += res.torque_i[0]; torque[i][1] += res.torque_i[1]; torque[i][2] += res.torque_i[2];
         fn_base_ += res.Fn;

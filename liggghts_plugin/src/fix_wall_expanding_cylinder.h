@@ -6,8 +6,8 @@
 //
 //   fix ID group wall/expanding_cylinder radius R0|v_name [rate UR] [start_step S]
 //       [center CX CY] [zlo Z] [zhi Z] [base Z0]
-//       kn KN kt KT e E mu MU [tdamp R]
-//   fix ID group wall/base_plane z Z0 kn KN kt KT e E mu MU [tdamp R]
+//       kn KN kt KT e E mu MU [tdamp R] [tallies on|off]
+//   fix ID group wall/base_plane z Z0 kn KN kt KT e E mu MU [tdamp R] [tallies on|off]
 //
 // Cylinder: axis parallel to z through (CX, CY); radius r(t) = R0 + UR t
 // with t = (step - S) * dt (constant time step; S default: the step at
@@ -28,7 +28,8 @@
 //   6 elastic energy stored in the wall contacts  7 cylinder contacts
 //   8 base contacts  9 total normal force on the base
 // Global scalar: the wall work (3). Tallies start at zero when the fix is
-// created (they are not stored in restart files).
+// created (they are not stored in restart files). `tallies off`: the contact
+// law runs with the NoTally policy (no energy bookkeeping; 3-6 stay 0).
 #pragma once
 
 #include "contact/linear_spring_dashpot.hpp"
@@ -59,6 +60,9 @@ class FixWallExpandingCylinder : public Fix {
 
  private:
   void apply(bool update);
+  template <class Tally>
+  void contacts(bool update, Tally& tally, double R, double uw);
+  bool tallies_ = true;
   double current_radius(double t) const;
 
   bool cylinder_ = true, base_ = false;
