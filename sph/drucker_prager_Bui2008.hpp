@@ -50,6 +50,16 @@ struct DruckerPragerBui2008 {
     return J2_of(sig) / (2.0 * G) + p * p / (2.0 * K);
   }
 
+  // The bilinear form of the elastic energy, b(a, c) = s_a:s_c/(2G) + p_a p_c/K
+  // = a : C^-1 : c (b(a, a) = 2 w(a)): the work of the stress a on the
+  // strain C^-1 : c.
+  double energy_product(const double* a, const double* c) const {
+    const double pa = trace6(a) / 3.0, pc = trace6(c) / 3.0;
+    const double ss = (a[XX] - pa) * (c[XX] - pc) + (a[YY] - pa) * (c[YY] - pc) + (a[ZZ] - pa) * (c[ZZ] - pc) +
+                      2.0 * (a[XY] * c[XY] + a[XZ] * c[XZ] + a[YZ] * c[YZ]);
+    return ss / (2.0 * G) + pa * pc / K;
+  }
+
   // Stress rate for velocity gradient L. Returns the plastic multiplier rate
   // (0 when elastic). Plastic = false gives the linear hypoelastic rate.
   template <bool Plastic>

@@ -136,7 +136,8 @@ RunResult run_case(const collapse::Case& c, const RunOptions& opt) {
   const std::string ckpt = checkpoint_path(opt.output);
   const std::vector<std::string> unavailable = {"rotational_energy", "dissipated_rotational_resistance"};
   // extras: cumulative count of safety-net corrections, neighbour builds, max speed
-  const std::vector<std::string> extras = {"constraint_corrections", "neighbour_builds", "max_speed", "base_force"};
+  const std::vector<std::string> extras = {"constraint_corrections", "neighbour_builds", "max_speed", "base_force",
+                                           "dissipated_flow", "dissipated_return_mapping", "dissipated_base_friction", "base_work"};
 
   RunCounters rc;
   std::unique_ptr<collapse::OutputWriter> out;
@@ -155,7 +156,8 @@ RunResult run_case(const collapse::Case& c, const RunOptions& opt) {
     row.wall_radius = solver.wall_radius();
     out->append_series(row, {static_cast<double>(solver.corrections()),
                              static_cast<double>(solver.neighbour_builds()), solver.max_speed(),
-                             solver.base_force()});
+                             solver.base_force(), solver.dissipated_flow(), solver.dissipated_return_mapping(),
+                             solver.dissipated_base_friction(), solver.base_work()});
     ++rc.rows;
     out->update_progress(solver.steps(), res.particles, elapsed());
     return e;

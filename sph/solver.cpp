@@ -77,7 +77,7 @@ struct RatesKernel {
         wdrho = s.twdrho_[t].data();
         std::fill(wdrho, wdrho + nw, 0.0);
       }
-      double av_power = 0.0, wall_power = 0.0, mirror_fz = 0.0;
+      double av_power = 0.0, wall_power = 0.0, mirror_fz = 0.0, mirror_power = 0.0;
 #pragma omp barrier
       const int* list = s.pl_.lists[t].data();
       const long* begin = s.pl_.begin.data();
@@ -162,10 +162,25 @@ struct RatesKernel {
               av_power += m * m * Pi * ug;
             }
           }
-          ax += m * (sxx * gx + sxy * gy + sxz * gz);
-          ay += m * (sxy * gx + syy * gy + syz * gz);
+          const double fx = m * (sxx * gx + sxy * gy + sxz * gz);
+          const double fy = m * (sxy * gx + syy * gy + syz * gz);
           const double fz = m * (sxz * gx + syz * gy + szz * gz);
+          ax += fx;
+          ay += fy;
           az += fz;
+          // Work of the mirror on the material (boundary work): the pair
+          // force at v_i minus what the stress power and the viscous
+          // dissipation of the pair account for, i.e. the own-stress and
+          // viscous part at the mirror's velocity, the mirror's stress part
+          // at v_i (as for the wall below).
+          {
+            const double gxx = Tj[0] * gx + Tj[3] * gy + Tj[4] * gz;
+            const double gyy = Tj[3] * gx + Tj[1] * gy + Tj[5] * gz;
+            const double gzz = Tj[4] * gx + Tj[5] * gy + Tj[2] * gz;
+            mirror_power += m * m * (gxx * vxi + gyy * vyi + gzz * vzi) +
+                            m * (fx - m * gxx) * (vxi - ux) + m * (fy - m * gyy) * (vyi - uy) +
+                            m * (fz - m * gzz) * (vzi - uz);
+          }
           mirror_fz += fz;
           mirror_i += fz;
           dr += m * ug;
@@ -239,9 +254,10 @@ struct RatesKernel {
         Li[3] += l3; Li[4] += l4; Li[5] += l5;
         Li[6] += l6; Li[7] += l7; Li[8] += l8;
       }
-      s.tpower_[3 * t] = av_power;
-      s.tpower_[3 * t + 1] = wall_power;
-      s.tpower_[3 * t + 2] = mirror_fz * m;
+      s.tpower_[4 * t] = av_power;
+      s.tpower_[4 * t + 1] = wall_power;
+      s.tpower_[4 * t + 2] = mirror_fz * m;
+      s.tpower_[4 * t + 3] = mirror_power;
 #pragma omp barrier
       // reduce into thread 0's buffers, in thread order (deterministic)
       if (T > 1) {
@@ -269,12 +285,14 @@ struct RatesKernel {
         }
       }
     }
-    double avp = 0, wp = 0, fz = 0;
+    double avp = 0, wp = 0, fz = 0, mp = 0;
     for (int u = 0; u < T; ++u) {
-      avp += s.tpower_[3 * u];
-      wp += s.tpower_[3 * u + 1];
-      fz += s.tpower_[3 * u + 2];
+      avp += s.tpower_[4 * u];
+      wp += s.tpower_[4 * u + 1];
+      fz += s.tpower_[4 * u + 2];
+      mp += s.tpower_[4 * u + 3];
     }
+    s.stage_mirror_power_ = mp;
     s.mirror_force_z_ = fz;
     s.stage_av_power_ = avp;
     s.stage_wall_power_ = wp;
@@ -295,7 +313,7 @@ struct UpdateKernel {
     const double* L = s.tL_[0].data();
     const double sq23 = std::sqrt(2.0 / 3.0);
     std::vector<double>& part = s.scratch_;  // per-thread partials (reserved)
-    part.assign(5 * T, 0.0);
+    part.assign(8 * T, 0.0);
     const double wall_r = s.p_.wall ? s.wall_.radius(s.t_ + dt) : 0.0;
     const double wall_top = s.p_.wall_params.z_max;
     const double wall_speed = s.p_.wall_params.speed;
@@ -309,7 +327,7 @@ struct UpdateKernel {
       long b, e;
       thread_range(n, T, t, b, e);
       double plastic_power = 0.0, vmax2 = 0.0, disp2 = 0.0, bad = 0.0, corrections = 0.0;
-      double base_fric_power = 0.0;
+      double base_fric_power = 0.0, return_power = 0.0, repulsion_power = 0.0;
       double rate[6];
       for (long i = b; i < e; ++i) {
         const double zc = predictor ? s.pos_[3 * i + 2] : s.pos_h_[3 * i + 2];
@@ -331,6 +349,7 @@ struct UpdateKernel {
             if (!predictor) base_fric_power += m * f * vt * vt;
           }
         }
+        if (!predictor && rep != 0.0) repulsion_power += m * rep * s.vel_h_[3 * i + 2];
         if (predictor) {
           const double hdt = 0.5 * dt;
           dp.stress_rate<Plastic>(&s.sig_[6 * i], &L[9 * i], rate);
@@ -394,7 +413,16 @@ struct UpdateKernel {
             for (int c = 0; c < 6; ++c) before[c] = sg[c];
             if (dp.return_map<Tension>(sg)) {
               const double V = m / s.rho_[i];
-              plastic_power += (dp.energy_density(before) - dp.energy_density(sg)) * V / dt;
+              // Dissipation of the return mapping: the final stress on the plastic
+              // strain increment C^-1 : (trial - final), i.e. b(final, trial - final).
+              // (Not the elastic energy difference w(trial) - w(final): that also
+              // counts 1/2 (trial - final) : C^-1 : (trial - final), energy the
+              // stress power never supplied, O(dt^2) a step; at a stress-free
+              // apex it was the whole difference and made the tally grow like
+              // 1/steps, 29 % of E_pi in a dynamic collapse at CFL 0.2.)
+              double d[6];
+              for (int c = 0; c < 6; ++c) d[c] = before[c] - sg[c];
+              return_power += dp.energy_product(sg, d) * V / dt;
               double ds[6];
               for (int c = 0; c < 6; ++c) ds[c] = before[c] - sg[c];
               const double dJ2 = J2_of(ds);
@@ -408,11 +436,14 @@ struct UpdateKernel {
           bad += v2 + s.rho_[i] + sg[0] + sg[1] + sg[2] + sg[3] + sg[4] + sg[5];
         }
       }
-      part[5 * t] = plastic_power + base_fric_power;
-      part[5 * t + 1] = vmax2;
-      part[5 * t + 2] = disp2;
-      part[5 * t + 3] = bad;
-      part[5 * t + 4] = corrections;
+      part[8 * t] = plastic_power;
+      part[8 * t + 1] = vmax2;
+      part[8 * t + 2] = disp2;
+      part[8 * t + 3] = bad;
+      part[8 * t + 4] = corrections;
+      part[8 * t + 5] = return_power;
+      part[8 * t + 6] = base_fric_power;
+      part[8 * t + 7] = repulsion_power;
     }
     // wall densities
     if (s.p_.wall) {
@@ -430,15 +461,21 @@ struct UpdateKernel {
         for (long w = 0; w < nw; ++w) rho[w] = std::max(r0, rho[w] + dt * wd[w]);
     }
     if (!predictor) {
-      double pp = 0, vm = 0, d2 = 0, bad = 0;
+      double pp = 0, vm = 0, d2 = 0, bad = 0, rp = 0, bf = 0, rw = 0;
       for (int u = 0; u < T; ++u) {
-        pp += part[5 * u];
-        vm = std::max(vm, part[5 * u + 1]);
-        d2 = std::max(d2, part[5 * u + 2]);
-        bad += part[5 * u + 3];
-        s.corrections_ += static_cast<long>(part[5 * u + 4]);
+        pp += part[8 * u];
+        vm = std::max(vm, part[8 * u + 1]);
+        d2 = std::max(d2, part[8 * u + 2]);
+        bad += part[8 * u + 3];
+        s.corrections_ += static_cast<long>(part[8 * u + 4]);
+        rp += part[8 * u + 5];
+        bf += part[8 * u + 6];
+        rw += part[8 * u + 7];
       }
-      s.e_plastic_ += pp * dt;
+      s.e_flow_ += pp * dt;
+      s.e_return_ += rp * dt;
+      s.e_base_friction_ += bf * dt;
+      s.e_base_work_ += rw * dt;
       const double skin = s.cutoff_ - s.support_;
       // |u| <= sqrt(3) max component; rebuild before anything moved skin/2
       if (3.0 * d2 > 0.25 * skin * skin) s.need_rebuild_ = true;
@@ -516,7 +553,7 @@ void Solver::set_particles(const std::vector<double>& pos, const std::vector<dou
   tacc_.assign(threads_, std::vector<double>(3 * n_));
   tdrho_.assign(threads_, std::vector<double>(n_));
   tL_.assign(threads_, std::vector<double>(9 * n_));
-  tpower_.assign(3 * threads_, 0.0);
+  tpower_.assign(4 * threads_, 0.0);
   cell_of_.resize(n_);
   order_.resize(n_);
   scratch_.reserve(std::max<std::size_t>(9 * n_, 64));
@@ -819,6 +856,7 @@ bool Solver::step(double dt) {
   update_fn_(*this, dt, false);
   e_av_ += stage_av_power_ * dt;
   e_wall_ += stage_wall_power_ * dt;
+  e_base_work_ += stage_mirror_power_ * dt;
   long pairs = 0;
   for (const auto& l : pl_.lists) pairs += static_cast<long>(l.size());
   pairs_processed_ += 2 * pairs;
@@ -855,7 +893,7 @@ long Solver::interacting_pairs() const {
 
 // ---------------------------------------------------------------- checkpoint
 namespace {
-const char kMagic[8] = {'S', 'P', 'H', 'C', 'K', 'P', '0', '1'};
+const char kMagic[8] = {'S', 'P', 'H', 'C', 'K', 'P', '0', '2'};
 template <class T>
 void put(std::ostream& os, const T& v) { os.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
 template <class T>
@@ -886,7 +924,10 @@ void Solver::save(std::ostream& os) const {
   put_vec(os, sig_);
   put_vec(os, eps_p_);
   put_vec(os, id_);
-  put(os, e_plastic_);
+  put(os, e_flow_);
+  put(os, e_return_);
+  put(os, e_base_friction_);
+  put(os, e_base_work_);
   put(os, e_av_);
   put(os, e_wall_);
   put(os, pairs_processed_);
@@ -912,7 +953,10 @@ void Solver::load(std::istream& is) {
   get_vec(is, sig_);
   get_vec(is, eps_p_);
   get_vec(is, id_);
-  get(is, e_plastic_);
+  get(is, e_flow_);
+  get(is, e_return_);
+  get(is, e_base_friction_);
+  get(is, e_base_work_);
   get(is, e_av_);
   get(is, e_wall_);
   get(is, pairs_processed_);

@@ -100,9 +100,17 @@ class Solver {
   Energies energies() const;
   double max_speed() const;
   // Cumulative tallies.
-  double dissipated_plastic() const { return e_plastic_; }
+  // dissipated_plastic = flow + return mapping + base friction
+  double dissipated_plastic() const { return e_flow_ + e_return_ + e_base_friction_; }
+  double dissipated_flow() const { return e_flow_; }
+  double dissipated_return_mapping() const { return e_return_; }
+  double dissipated_base_friction() const { return e_base_friction_; }
   double dissipated_viscosity() const { return e_av_; }
-  double wall_work() const { return e_wall_; }
+  // Work of the boundaries on the material: wall particles plus the base
+  // (mirror particles and base repulsion).
+  double wall_work() const { return e_wall_ + e_base_work_; }
+  double cylinder_work() const { return e_wall_; }
+  double base_work() const { return e_base_work_; }
   double wall_radius() const;
   // Vertical force (N) of the mirror particles on the material at the last
   // stage: the base reaction when the only mirrors are the base ghosts.
@@ -173,8 +181,8 @@ class Solver {
   std::vector<long> scratch_id_;
   PairLists pl_;
   // tallies
-  double e_plastic_ = 0, e_av_ = 0, e_wall_ = 0;
-  double stage_av_power_ = 0, stage_wall_power_ = 0, mirror_force_z_ = 0;
+  double e_flow_ = 0, e_return_ = 0, e_base_friction_ = 0, e_base_work_ = 0, e_av_ = 0, e_wall_ = 0;
+  double stage_av_power_ = 0, stage_wall_power_ = 0, stage_mirror_power_ = 0, mirror_force_z_ = 0;
   std::vector<double> tpower_;  // per thread: av, wall
   Diverged div_;
   long pairs_processed_ = 0, builds_ = 0, corrections_ = 0;
