@@ -7,16 +7,22 @@ add_subdirectory(cpp)
 
 # Python tests: one CTest entry per test file, run with Debian's interpreter.
 file(GLOB PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+set(PY_ENV "COLLAPSE_BUILD_DIR=${CMAKE_BINARY_DIR};COLLAPSE_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/scripts;PYTHONDONTWRITEBYTECODE=1")
 foreach(t ${PY_TESTS})
   get_filename_component(n ${t} NAME_WE)
+  if(n MATCHES "^test_stability")
+    # One entry per solver, so that ctest -j runs them side by side.
+    foreach(solver dem sph)
+      add_test(NAME py.${n}.${solver}
+               COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider -k ${solver} ${t})
+      set_tests_properties(py.${n}.${solver} PROPERTIES ENVIRONMENT "${PY_ENV}"
+                           LABELS "python;stability" TIMEOUT 1200)
+    endforeach()
+    continue()
+  endif()
   add_test(NAME py.${n}
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t})
-  set_tests_properties(py.${n} PROPERTIES
-    ENVIRONMENT "COLLAPSE_BUILD_DIR=${CMAKE_BINARY_DIR};COLLAPSE_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/scripts;PYTHONDONTWRITEBYTECODE=1"
-    LABELS python)
-  if(n MATCHES "^test_stability")
-    set_tests_properties(py.${n} PROPERTIES LABELS "python;stability" TIMEOUT 1200)
-  endif()
+  set_tests_properties(py.${n} PROPERTIES ENVIRONMENT "${PY_ENV}" LABELS python)
 endforeach()
 
 foreach(half dem sph)
