@@ -106,15 +106,16 @@ struct RatesKernel {
           double sxx = Txx + Tj[0], syy = Tyy + Tj[1], szz = Tzz + Tj[2];
           const double sxy = Txy + Tj[3], sxz = Txz + Tj[4], syz = Tyz + Tj[5];
           if constexpr (AV) {
-            const double ur = ux * dx + uy * dy + uz * dz;
-            if (ur < 0.0) {
-              const double mu = h * ur / (r2 + eta2);
-              const double Pi = (-av_a * mu + av_b * mu * mu) * 2.0 / (rhoi + R[j]);
-              sxx -= Pi;
-              syy -= Pi;
-              szz -= Pi;
-              av_power += m * m * Pi * ug;
-            }
+            // branch-free (approaching and separating pairs are mixed at
+            // random: the branch cost ~25 % of the pair loop); mu = 0 and
+            // Pi = 0 exactly for separating pairs, the same as skipping them
+            const double ur = std::min(ux * dx + uy * dy + uz * dz, 0.0);
+            const double mu = h * ur / (r2 + eta2);
+            const double Pi = (-av_a * mu + av_b * mu * mu) * 2.0 / (rhoi + R[j]);
+            sxx -= Pi;
+            syy -= Pi;
+            szz -= Pi;
+            av_power += m * m * Pi * ug;
           }
           const double fx = m * (sxx * gx + sxy * gy + sxz * gz);
           const double fy = m * (sxy * gx + syy * gy + syz * gz);
