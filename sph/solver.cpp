@@ -152,15 +152,21 @@ struct RatesKernel {
           const double* Tj = esr2 + 6 * j;
           double sxx = Txx + Tj[0], syy = Tyy + Tj[1], szz = Tzz + Tj[2];
           const double sxy = Txy + Tj[3], sxz = Txz + Tj[4], syz = Tyz + Tj[5];
+          double Pi = 0.0;
           if constexpr (AV) {
             const double ur = ux * dx + uy * dy + uz * dz;
             if (ur < 0.0) {
               const double mu = h * ur / (r2 + eta2);
-              const double Pi = (-av_a * mu + av_b * mu * mu) * 2.0 / (rhoi + erho[j]);
+              Pi = (-av_a * mu + av_b * mu * mu) * 2.0 / (rhoi + erho[j]);
               sxx -= Pi;
               syy -= Pi;
               szz -= Pi;
-              av_power += m * m * Pi * ug;
+              // Half the pair's viscous dissipation: the mirror pair acts
+              // on i only, its partner pair (j with the image of i) takes
+              // the other half. Exact for periodic images (the two halves
+              // are the pair's dissipation) and for a particle and its own
+              // base ghost (the viscous force's power on i).
+              av_power += 0.5 * m * m * Pi * ug;
             }
           }
           const double fx = m * (sxx * gx + sxy * gy + sxz * gz);
@@ -170,17 +176,21 @@ struct RatesKernel {
           ay += fy;
           az += fz;
           // Work of the mirror on the material (boundary work): the pair
-          // force at v_i minus what the stress power and the viscous
-          // dissipation of the pair account for, i.e. the own-stress and
-          // viscous part at the mirror's velocity, the mirror's stress part
-          // at v_i (as for the wall below).
+          // force's power on i minus what the stress power and the viscous
+          // dissipation tallied above account for, i.e. the own-stress part
+          // at the mirror's velocity v_g = v_i - u, the mirror's stress part
+          // at v_i, the viscous part at -(v_i + v_g)/2 (zero for periodic
+          // images taken with their partner pair).
           {
             const double gxx = Tj[0] * gx + Tj[3] * gy + Tj[4] * gz;
             const double gyy = Tj[3] * gx + Tj[1] * gy + Tj[5] * gz;
             const double gzz = Tj[4] * gx + Tj[5] * gy + Tj[2] * gz;
-            mirror_power += m * m * (gxx * vxi + gyy * vyi + gzz * vzi) +
-                            m * (fx - m * gxx) * (vxi - ux) + m * (fy - m * gyy) * (vyi - uy) +
-                            m * (fz - m * gzz) * (vzi - uz);
+            const double oxx = Txx * gx + Txy * gy + Txz * gz;
+            const double oyy = Txy * gx + Tyy * gy + Tyz * gz;
+            const double ozz = Txz * gx + Tyz * gy + Tzz * gz;
+            const double vgx = vxi - ux, vgy = vyi - uy, vgz = vzi - uz;
+            mirror_power += m * m * (gxx * vxi + gyy * vyi + gzz * vzi + oxx * vgx + oyy * vgy + ozz * vgz -
+                                     0.5 * Pi * (gx * (vxi + vgx) + gy * (vyi + vgy) + gz * (vzi + vgz)));
           }
           mirror_fz += fz;
           mirror_i += fz;
