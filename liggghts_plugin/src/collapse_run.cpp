@@ -306,7 +306,7 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
                                                                read_text(scripts_dir + "/common.in")));
   key += "\nbox_r=" + fmt(box_r) + "\n";
   // the packing procedure of this driver (change the tag when it changes)
-  key += "procedure=mu_pack search v2, target " + fmt(p.porosity) + "\n";
+  key += "procedure=mu_pack search v3, target " + fmt(p.porosity) + "\n";
   for (size_t i = 1; i + 2 < liggghts_args.size(); ++i)  // -var overrides
     if (!strcmp(liggghts_args[i], "-var") || !strcmp(liggghts_args[i], "-v"))
       key += std::string("-var ") + liggghts_args[i + 1] + "=" + liggghts_args[i + 2] + "\n";
@@ -339,6 +339,8 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
     // One packing with friction mu_pack (pair and walls) during the settling;
     // returns the porosity and writes the restart file `file`.
     const double t_fall = std::sqrt(2 * ins_zhi / c.gravity);
+    // at rest: E_k + E_rot below this fraction of the collapse's settled threshold
+    const double ke_rest_fraction = 0.1;
     long n_packed = n;
     auto pack_once = [&](double mu_pack, const std::string& file, double& phi, double& h,
                          double& t_pack) {
@@ -360,7 +362,7 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
         L.cmd("run " + std::to_string(chunk) + " pre no post no");
         const double ke = L.fv("eb", 1) + L.fv("eb", 2);
         const double t = L.time();
-        if ((t > t_min && ke < 0.1 * c.run.settle_ke_fraction * E_pi) || t > t_max_pack) break;
+        if ((t > t_min && ke < ke_rest_fraction * c.run.settle_ke_fraction * E_pi) || t > t_max_pack) break;
       }
       t_pack = L.time();
       L.cmd("write_restart " + file);
@@ -383,7 +385,7 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
     // same insertion (same seeds), so the result is reproducible. A
     // -var mu_pack MU fixes the friction (one packing, no search).
     const double target = p.porosity;
-    const double tol = 0.004;
+    const double tol = 0.005;
     const double mu_max = 0.5;
     const int max_tries = 6;
     bool fixed_mu = false;
