@@ -6,11 +6,11 @@ either runs stably or is refused before it starts with a message giving the
 limit; nothing in between. "Stably" means:
 
 - the run completes (status `completed`), no NaN or inf in any series;
-- the energy budget is bounded: DEM, E_p + E_k + E_rot + E_el + dissipation
-  - wall work stays within 1% of E_pi of its initial value; SPH, the
-  mechanical energy E_p + E_k + E_el - wall work never exceeds its initial
-  value by more than 1% of E_pi (SPH dissipation is not fully tallied, so
-  only the one-sided bound is a law);
+- the energy budget closes: E_p + E_k + E_rot + E_el + all dissipation
+  - wall work (the work of the cylinder, and for SPH of the ghost base too)
+  stays within 1% of E_pi of its initial value, for both solvers; and for
+  SPH the mechanical energy E_p + E_k + E_el - wall work never exceeds its
+  initial value by more than 1% of E_pi;
 - mass is conserved (the particle count of every frame is the initial one);
 - no particle goes through the base (z >= -tolerance) and, while the wall
   confines, none ends outside it.
@@ -64,13 +64,12 @@ def check_stable(solver, case, out):
         assert len(s["time"]) >= 2
         E_pi = s["potential_energy"][0]
         assert E_pi > 0
-        if solver == "dem":
-            budget = (s["potential_energy"] + s["kinetic_energy"] + s["rotational_energy"] + s["elastic_energy"]
-                      + s["dissipated_friction"] + s["dissipated_damping"] + s["dissipated_rotational_resistance"]
-                      - s["wall_work"])
-            drift = np.max(np.abs(budget - budget[0])) / E_pi
-            assert drift < 0.01, f"DEM energy budget drifts by {drift:.3%} of E_pi"
-        else:
+        budget = (s["potential_energy"] + s["kinetic_energy"] + s["rotational_energy"] + s["elastic_energy"]
+                  + s["dissipated_friction"] + s["dissipated_damping"] + s["dissipated_rotational_resistance"]
+                  - s["wall_work"])
+        drift = np.max(np.abs(budget - budget[0])) / E_pi
+        assert drift < 0.01, f"{solver} energy budget drifts by {drift:.3%} of E_pi"
+        if solver == "sph":
             mech = s["potential_energy"] + s["kinetic_energy"] + s["elastic_energy"] - s["wall_work"]
             rise = np.max(mech - mech[0]) / E_pi
             assert rise < 0.01, f"SPH mechanical energy rises by {rise:.3%} of E_pi"
