@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """A column collapse run to its settled deposit on 2 MPI processes against 1: same final centre
-height and runout within 2%, same particle count, energy budget closed on
+height, runout and total dissipation (friction + damping + rotational
+resistance, at the end) within 2%, same particle count, energy budget closed on
 both (within 1% of E_pi). The packing is made once (np 1) and reused."""
 import os
 import shutil
@@ -36,13 +37,16 @@ for np_ in (1, 2):
         s = f["series"]
         m = run_metrics(os.path.join(out, "dem.h5"), with_history=False)
         res[np_] = dict(settled=f.attrs["settled"], h_f=m["h_f"], r_f=m["r_f"], n=int(f.attrs["particles"]),
-                        budget=s["energy_balance"][:], ep0=s["potential_energy"][0])
+                        budget=s["energy_balance"][:], ep0=s["potential_energy"][0],
+                        E_d=float(s["dissipated_friction"][-1] + s["dissipated_damping"][-1]
+                                  + s["dissipated_rotational_resistance"][-1]))
 fails = []
 T.check("np1 settled", res[1]["settled"], 1.0, 0.0, fails)
 T.check("np2 settled", res[2]["settled"], 1.0, 0.0, fails)
 T.check("particles np2 = np1", res[2]["n"], res[1]["n"], 0.0, fails)
 T.check("final centre height np2 vs np1", res[2]["h_f"], res[1]["h_f"], 0.02, fails)
 T.check("runout np2 vs np1", res[2]["r_f"], res[1]["r_f"], 0.02, fails)
+T.check("total dissipation np2 vs np1", res[2]["E_d"], res[1]["E_d"], 0.02, fails)
 for k in (1, 2):
     b = res[k]["budget"]
     T.check_le("np%d: budget drift / E_p(0)" % k, float(np.max(np.abs(b - b[0]))) / res[k]["ep0"], 0.01, fails)
