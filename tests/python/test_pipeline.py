@@ -109,7 +109,9 @@ def test_missing_outputs_are_na(tmp_path):
                         "--results", str(res)], capture_output=True, text=True, env=env,
                        timeout=120)
     assert p.returncode == 0, p.stderr
-    assert p.stdout.count("not built") == 6
+    skipped = [line for line in p.stdout.splitlines() if line.startswith("skip ")]
+    assert len(skipped) == 6 and all("not built" in line for line in skipped), p.stdout
+    assert "# Collapse comparison" in p.stdout  # the summary is printed at the end
     for name in FILES:
         assert (res / name).exists(), name
     summary = (res / "summary.md").read_text()
