@@ -3,7 +3,7 @@
 # executable `sph`.
 add_library(sph_core STATIC solver.cpp run.cpp)
 target_include_directories(sph_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sph_core PUBLIC collapse_common OpenMP::OpenMP_CXX)
+target_link_libraries(sph_core PUBLIC collapse_common OpenMP::OpenMP_CXX Eigen3::Eigen)
 target_compile_options(sph_core PRIVATE -O3 -march=native)
 
 add_executable(sph main.cpp)

@@ -87,9 +87,6 @@ int main(int argc, char** argv) {
     return 0;
   }
   for (const auto& w : c.warnings) std::cerr << "sph: warning: " << w << "\n";
-  if (c.sph.artificial_stress > 0)
-    std::cerr << "sph: warning: sph.artificial_stress = " << c.sph.artificial_stress
-              << " is not implemented by this solver and is ignored\n";
   if (output.empty()) output = c.name + ".sph.h5";
   opt.output = output;
   try {

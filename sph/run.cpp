@@ -32,6 +32,7 @@ SolverParams solver_params(const collapse::Case& c, int threads) {
   p.tension_treatment = s.tension_treatment;
   p.av_alpha = s.av_alpha;
   p.av_beta = s.av_beta;
+  p.artificial_stress = s.artificial_stress;
   p.sound_speed = s.sound_speed;
   p.cfl = s.cfl;
   p.gravity = c.gravity;
@@ -137,7 +138,8 @@ RunResult run_case(const collapse::Case& c, const RunOptions& opt) {
   const std::vector<std::string> unavailable = {"rotational_energy", "dissipated_rotational_resistance"};
   // extras: cumulative count of safety-net corrections, neighbour builds, max speed
   const std::vector<std::string> extras = {"constraint_corrections", "neighbour_builds", "max_speed", "base_force",
-                                           "dissipated_flow", "dissipated_return_mapping", "dissipated_base_friction", "base_work"};
+                                           "dissipated_flow", "dissipated_return_mapping", "dissipated_base_friction", "base_work",
+                                           "dissipated_viscosity", "artificial_stress_work"};
 
   RunCounters rc;
   std::unique_ptr<collapse::OutputWriter> out;
@@ -151,13 +153,15 @@ RunResult run_case(const collapse::Case& c, const RunOptions& opt) {
     row.kinetic_energy = e.kinetic;
     row.elastic_energy = e.elastic;
     row.dissipated_friction = solver.dissipated_plastic();
-    row.dissipated_damping = solver.dissipated_viscosity();
+    // the numerical terms: viscous dissipation less the artificial stress's work
+    row.dissipated_damping = solver.dissipated_viscosity() - solver.artificial_stress_work();
     row.wall_work = solver.wall_work();
     row.wall_radius = solver.wall_radius();
     out->append_series(row, {static_cast<double>(solver.corrections()),
                              static_cast<double>(solver.neighbour_builds()), solver.max_speed(),
                              solver.base_force(), solver.dissipated_flow(), solver.dissipated_return_mapping(),
-                             solver.dissipated_base_friction(), solver.base_work()});
+                             solver.dissipated_base_friction(), solver.base_work(), solver.dissipated_viscosity(),
+                             solver.artificial_stress_work()});
     ++rc.rows;
     out->update_progress(solver.steps(), res.particles, elapsed());
     return e;

@@ -27,7 +27,21 @@ inline void thread_range(long n, int T, int t, long& b, long& e) {
 }  // namespace
 
 // ---------------------------------------------------------------- pair loop
-template <class Kern, bool AV, bool Wall, bool FreeSlip>
+// Adds the artificial stress A = fn (R_i + R_j) of a pair to its summed
+// stress term (sxx ... syz) and returns (A g) . w, the pair force's power per
+// m^2 for the velocity w it acts on.
+inline double add_artificial_stress(double fn, const double* Ri, const double* Rj, const double g[3],
+                                    const double w[3], double& sxx, double& syy, double& szz, double& sxy,
+                                    double& sxz, double& syz) {
+  const double axx = fn * (Ri[0] + Rj[0]), ayy = fn * (Ri[1] + Rj[1]), azz = fn * (Ri[2] + Rj[2]);
+  const double axy = fn * (Ri[3] + Rj[3]), axz = fn * (Ri[4] + Rj[4]), ayz = fn * (Ri[5] + Rj[5]);
+  sxx += axx; syy += ayy; szz += azz;
+  sxy += axy; sxz += axz; syz += ayz;
+  return (axx * g[0] + axy * g[1] + axz * g[2]) * w[0] + (axy * g[0] + ayy * g[1] + ayz * g[2]) * w[1] +
+         (axz * g[0] + ayz * g[1] + azz * g[2]) * w[2];
+}
+
+template <class Kern, bool AV, bool AS, bool Wall, bool FreeSlip>
 struct RatesKernel {
   static void run(Solver& s, bool half) {
     const long n = static_cast<long>(s.n_);
@@ -54,6 +68,11 @@ struct RatesKernel {
     const double* erho = s.erho_.data();
     const double* wsr2 = s.wsr2_.data();
     const double* wn = s.enorm_.data();
+    const ArtificialStressGray2001& as = s.as_;
+    double* asR = AS ? s.asR_.data() : nullptr;
+    const double* easR = AS ? s.easR_.data() : nullptr;
+    uint8_t* astens = AS ? s.astens_.data() : nullptr;        // R_i != 0
+    const uint8_t* eastens = AS ? s.eastens_.data() : nullptr;
 
 #pragma omp parallel num_threads(T)
     {
@@ -65,6 +84,7 @@ struct RatesKernel {
         inv_rho[i] = ir;
         const double ir2 = ir * ir;
         for (int c = 0; c < 6; ++c) sr2[6 * i + c] = S[6 * i + c] * ir2;
+        if constexpr (AS) astens[i] = as.tensor(S + 6 * i, R[i], asR + 6 * i);
       }
       double* acc = s.tacc_[t].data();
       double* drho = s.tdrho_[t].data();
@@ -77,7 +97,7 @@ struct RatesKernel {
         wdrho = s.twdrho_[t].data();
         std::fill(wdrho, wdrho + nw, 0.0);
       }
-      double av_power = 0.0, wall_power = 0.0, mirror_fz = 0.0, mirror_power = 0.0;
+      double av_power = 0.0, wall_power = 0.0, mirror_fz = 0.0, mirror_power = 0.0, as_power = 0.0;
 #pragma omp barrier
       const int* list = s.pl_.lists[t].data();
       const long* begin = s.pl_.begin.data();
@@ -98,13 +118,20 @@ struct RatesKernel {
           const double dx = xi - P[3 * j], dy = yi - P[3 * j + 1], dz = zi - P[3 * j + 2];
           const double r2 = dx * dx + dy * dy + dz * dz;
           if (r2 >= supp2) continue;
-          const double F = kern.F(std::sqrt(r2));
+          const double rij = std::sqrt(r2);
+          const double F = kern.F(rij);
           const double gx = F * dx, gy = F * dy, gz = F * dz;
           const double ux = vxi - V[3 * j], uy = vyi - V[3 * j + 1], uz = vzi - V[3 * j + 2];
           const double ug = ux * gx + uy * gy + uz * gz;
           const double* Tj = sr2 + 6 * j;
           double sxx = Txx + Tj[0], syy = Tyy + Tj[1], szz = Tzz + Tj[2];
-          const double sxy = Txy + Tj[3], sxz = Txz + Tj[4], syz = Tyz + Tj[5];
+          double sxy = Txy + Tj[3], sxz = Txz + Tj[4], syz = Tyz + Tj[5];
+          if (AS && (astens[i] | astens[j])) {  // only where there is tension (rare in a granular column)
+            // its power on the pair: m (a_i . v_i) m + m (a_j . v_j) m = m^2 (A g) . u
+            const double g[3] = {gx, gy, gz}, w[3] = {ux, uy, uz};
+            as_power += m * m * add_artificial_stress(as.factor(kern.W(rij)), asR + 6 * i, asR + 6 * j, g, w,
+                                                      sxx, syy, szz, sxy, sxz, syz);
+          }
           if constexpr (AV) {
             // branch-free (approaching and separating pairs are mixed at
             // random: the branch cost ~25 % of the pair loop); mu = 0 and
@@ -145,13 +172,21 @@ struct RatesKernel {
           const double dx = xi - ep[3 * j], dy = yi - ep[3 * j + 1], dz = zi - ep[3 * j + 2];
           const double r2 = dx * dx + dy * dy + dz * dz;
           if (r2 >= supp2) continue;
-          const double F = kern.F(std::sqrt(r2));
+          const double rij = std::sqrt(r2);
+          const double F = kern.F(rij);
           const double gx = F * dx, gy = F * dy, gz = F * dz;
           const double ux = vxi - ev[3 * j], uy = vyi - ev[3 * j + 1], uz = vzi - ev[3 * j + 2];
           const double ug = ux * gx + uy * gy + uz * gz;
           const double* Tj = esr2 + 6 * j;
           double sxx = Txx + Tj[0], syy = Tyy + Tj[1], szz = Tzz + Tj[2];
-          const double sxy = Txy + Tj[3], sxz = Txz + Tj[4], syz = Tyz + Tj[5];
+          double sxy = Txy + Tj[3], sxz = Txz + Tj[4], syz = Tyz + Tj[5];
+          if (AS && (astens[i] | eastens[j])) {
+            // the mirror carries the mirrored R; the force acts on i only,
+            // so its power is on v_i
+            const double g[3] = {gx, gy, gz}, w[3] = {vxi, vyi, vzi};
+            as_power += m * m * add_artificial_stress(as.factor(kern.W(rij)), asR + 6 * i, easR + 6 * j, g, w,
+                                                      sxx, syy, szz, sxy, sxz, syz);
+          }
           double Pi = 0.0;
           if constexpr (AV) {
             const double ur = ux * dx + uy * dy + uz * dz;
@@ -265,10 +300,11 @@ struct RatesKernel {
         Li[3] += l3; Li[4] += l4; Li[5] += l5;
         Li[6] += l6; Li[7] += l7; Li[8] += l8;
       }
-      s.tpower_[4 * t] = av_power;
-      s.tpower_[4 * t + 1] = wall_power;
-      s.tpower_[4 * t + 2] = mirror_fz * m;
-      s.tpower_[4 * t + 3] = mirror_power;
+      s.tpower_[5 * t] = av_power;
+      s.tpower_[5 * t + 1] = wall_power;
+      s.tpower_[5 * t + 2] = mirror_fz * m;
+      s.tpower_[5 * t + 3] = mirror_power;
+      s.tpower_[5 * t + 4] = as_power;
 #pragma omp barrier
       // reduce into thread 0's buffers, in thread order (deterministic)
       if (T > 1) {
@@ -296,13 +332,15 @@ struct RatesKernel {
         }
       }
     }
-    double avp = 0, wp = 0, fz = 0, mp = 0;
+    double avp = 0, wp = 0, fz = 0, mp = 0, asp = 0;
     for (int u = 0; u < T; ++u) {
-      avp += s.tpower_[4 * u];
-      wp += s.tpower_[4 * u + 1];
-      fz += s.tpower_[4 * u + 2];
-      mp += s.tpower_[4 * u + 3];
+      avp += s.tpower_[5 * u];
+      wp += s.tpower_[5 * u + 1];
+      fz += s.tpower_[5 * u + 2];
+      mp += s.tpower_[5 * u + 3];
+      asp += s.tpower_[5 * u + 4];
     }
+    s.stage_as_power_ = asp;
     s.stage_mirror_power_ = mp;
     s.mirror_force_z_ = fz;
     s.stage_av_power_ = avp;
@@ -496,20 +534,25 @@ struct UpdateKernel {
 };
 
 struct Dispatch {
-  template <class Kern, bool AV, bool Wall>
+  template <class Kern, bool AV, bool AS, bool Wall>
   static Solver::RatesFn slip(const SolverParams& p) {
-    if (p.wall_free_slip) return &RatesKernel<Kern, AV, Wall, true>::run;
-    return &RatesKernel<Kern, AV, Wall, false>::run;
+    if (p.wall_free_slip) return &RatesKernel<Kern, AV, AS, Wall, true>::run;
+    return &RatesKernel<Kern, AV, AS, Wall, false>::run;
+  }
+  template <class Kern, bool AV, bool AS>
+  static Solver::RatesFn wall(const SolverParams& p) {
+    if (p.wall) return slip<Kern, AV, AS, true>(p);
+    return &RatesKernel<Kern, AV, AS, false, false>::run;
   }
   template <class Kern, bool AV>
-  static Solver::RatesFn wall(const SolverParams& p) {
-    if (p.wall) return slip<Kern, AV, true>(p);
-    return &RatesKernel<Kern, AV, false, false>::run;
+  static Solver::RatesFn as(const SolverParams& p) {
+    if (p.artificial_stress > 0) return wall<Kern, AV, true>(p);
+    return wall<Kern, AV, false>(p);
   }
   template <class Kern>
   static Solver::RatesFn av(const SolverParams& p) {
-    if (p.av_alpha > 0 || p.av_beta > 0) return wall<Kern, true>(p);
-    return wall<Kern, false>(p);
+    if (p.av_alpha > 0 || p.av_beta > 0) return as<Kern, true>(p);
+    return as<Kern, false>(p);
   }
   static Solver::RatesFn rates(const SolverParams& p) {
     if (p.kernel == KernelKind::wendland_c2) return av<KernelWendlandC2>(p);
@@ -530,6 +573,10 @@ Solver::Solver(const SolverParams& p) : p_(p) {
   dp_.k_c = p.k_c;
   dp_.sin_psi = p.sin_psi;
   support_ = 2.0 * p.h;
+  if (p.artificial_stress > 0) {
+    if (p.kernel == KernelKind::wendland_c2) as_.setup(KernelWendlandC2(p.h), p.artificial_stress, p.dx);
+    else as_.setup(KernelCubicSpline(p.h), p.artificial_stress, p.dx);
+  }
   cutoff_ = support_ + p.skin_over_h * p.h;
   threads_ = std::max(1, p.threads);
   ghosts_.setup(p.base, p.periodic_x, p.Lx, p.periodic_y, p.Ly, p.gravity);
@@ -564,7 +611,11 @@ void Solver::set_particles(const std::vector<double>& pos, const std::vector<dou
   tacc_.assign(threads_, std::vector<double>(3 * n_));
   tdrho_.assign(threads_, std::vector<double>(n_));
   tL_.assign(threads_, std::vector<double>(9 * n_));
-  tpower_.assign(4 * threads_, 0.0);
+  tpower_.assign(5 * threads_, 0.0);
+  if (p_.artificial_stress > 0) {
+    asR_.assign(6 * n_, 0.0);
+    astens_.assign(n_, 0);
+  }
   cell_of_.resize(n_);
   order_.resize(n_);
   scratch_.reserve(std::max<std::size_t>(9 * n_, 64));
@@ -591,6 +642,10 @@ void Solver::set_particles(const std::vector<double>& pos, const std::vector<dou
   erho_.reserve(cap);
   esig_.reserve(6 * cap);
   esr2_.reserve(6 * cap);
+  if (p_.artificial_stress > 0) {
+    easR_.reserve(6 * cap);
+    eastens_.reserve(cap);
+  }
   einv_rho_.reserve(cap);
   enorm_.reserve(3 * cap_w);
   wsr2_.reserve(2 * cap_w);
@@ -655,6 +710,8 @@ void Solver::refresh_extras(double t, bool half) {
       einv_rho_[k] = ir;
       for (int c = 0; c < 6; ++c) esr2_[6 * k + c] = esig_[6 * k + c] * ir * ir;
     }
+    if (p_.artificial_stress > 0)
+      for (std::size_t k = 0; k < nm_; ++k) eastens_[k] = as_.tensor(&esig_[6 * k], erho_[k], &easR_[6 * k]);
   }
   if (p_.wall && nw_ > 0) {
     wall_.kinematics(t, epos_.data() + 3 * nm_, evel_.data() + 3 * nm_, enorm_.data());
@@ -727,6 +784,10 @@ void Solver::rebuild() {
   erho_.resize(ne);
   esig_.resize(6 * nm_);
   esr2_.resize(6 * nm_);
+  if (p_.artificial_stress > 0) {
+    easR_.resize(6 * nm_);
+    eastens_.resize(nm_);
+  }
   einv_rho_.resize(ne);
   enorm_.resize(3 * nw_);
   wsr2_.resize(2 * nw_);
@@ -867,6 +928,7 @@ bool Solver::step(double dt) {
   update_fn_(*this, dt, false);
   e_av_ += stage_av_power_ * dt;
   e_wall_ += stage_wall_power_ * dt;
+  e_as_ += stage_as_power_ * dt;
   e_base_work_ += stage_mirror_power_ * dt;
   long pairs = 0;
   for (const auto& l : pl_.lists) pairs += static_cast<long>(l.size());
@@ -904,7 +966,7 @@ long Solver::interacting_pairs() const {
 
 // ---------------------------------------------------------------- checkpoint
 namespace {
-const char kMagic[8] = {'S', 'P', 'H', 'C', 'K', 'P', '0', '2'};
+const char kMagic[8] = {'S', 'P', 'H', 'C', 'K', 'P', '0', '3'};
 template <class T>
 void put(std::ostream& os, const T& v) { os.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
 template <class T>
@@ -941,6 +1003,7 @@ void Solver::save(std::ostream& os) const {
   put(os, e_base_work_);
   put(os, e_av_);
   put(os, e_wall_);
+  put(os, e_as_);
   put(os, pairs_processed_);
   put(os, corrections_);
   std::vector<int> rings = p_.wall ? wall_.ring_counts() : std::vector<int>{};
@@ -970,6 +1033,7 @@ void Solver::load(std::istream& is) {
   get(is, e_base_work_);
   get(is, e_av_);
   get(is, e_wall_);
+  get(is, e_as_);
   get(is, pairs_processed_);
   get(is, corrections_);
   std::vector<int> rings;

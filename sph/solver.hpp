@@ -9,10 +9,12 @@
 //   stress      Drucker-Prager, Bui et al. 2008 (drucker_prager_Bui2008.hpp) (seed Eq. 3)
 //   Pi_ij       Monaghan: (-alpha c mu_ij + beta mu_ij^2) / rho_ij when v_ij . x_ij < 0,
 //               mu_ij = h v_ij . x_ij / (r^2 + 0.01 h^2)
+//   optional    artificial stress f_ij^n (R_i + R_j) in the pair term against the
+//               tensile instability (artificial_stress_Gray2001.hpp)
 //
 // Features that are off cost nothing in the pair loops: the pair loop and
 // the particle update are templates on the kernel, artificial viscosity,
-// wall, wall slip, plasticity and tension treatment, and the instance is
+// wall, wall slip, artificial stress, plasticity and tension treatment, and the instance is
 // chosen once, when the solver is set up.
 #pragma once
 
@@ -21,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "sph/artificial_stress_Gray2001.hpp"
 #include "sph/drucker_prager_Bui2008.hpp"
 #include "sph/dynamic_boundary_Crespo2007.hpp"
 #include "sph/ghost_boundary.hpp"
@@ -39,6 +42,7 @@ struct SolverParams {
   double alpha_phi = 0, k_c = 0, sin_psi = 0;
   bool plastic = true, tension_treatment = true;
   double av_alpha = 0.1, av_beta = 0.0;
+  double artificial_stress = 0.0;  // epsilon of Gray et al. 2001 (0: off, costs nothing)
   double sound_speed = 0;  // c in the time step and the artificial viscosity
   double cfl = 0.2;
   double gravity = 9.81;
@@ -106,6 +110,10 @@ class Solver {
   double dissipated_return_mapping() const { return e_return_; }
   double dissipated_base_friction() const { return e_base_friction_; }
   double dissipated_viscosity() const { return e_av_; }
+  // Work of the artificial stress on the material (0 when it is off): a
+  // numerical force, outside the continuum model, tallied so that the
+  // budget closes.
+  double artificial_stress_work() const { return e_as_; }
   // Work of the boundaries on the material: wall particles plus the base
   // (mirror particles and base repulsion).
   double wall_work() const { return e_wall_ + e_base_work_; }
@@ -148,6 +156,7 @@ class Solver {
 
   SolverParams p_;
   DruckerPragerBui2008 dp_;
+  ArtificialStressGray2001 as_;
   GhostBoundary ghosts_;
   DynamicBoundaryCrespo2007 wall_;
   double support_ = 0, cutoff_ = 0;
@@ -168,6 +177,8 @@ class Solver {
   std::vector<std::vector<double>> tacc_, tdrho_, tL_, twdrho_;
   std::vector<double> wdrho_;
   std::vector<double> sr2_, inv_rho_, mirror_az_;  // sigma/rho^2, 1/rho of the stage
+  std::vector<double> asR_, easR_;  // artificial stress R of the material and of the mirrors (when on)
+  std::vector<uint8_t> astens_, eastens_;  // whether that R is non-zero
   // extras: mirror [0, nm), wall [nm, nm + nw)
   std::vector<int> msrc_;
   std::vector<uint8_t> mxf_;
@@ -181,9 +192,10 @@ class Solver {
   std::vector<long> scratch_id_;
   PairLists pl_;
   // tallies
-  double e_flow_ = 0, e_return_ = 0, e_base_friction_ = 0, e_base_work_ = 0, e_av_ = 0, e_wall_ = 0;
+  double e_flow_ = 0, e_return_ = 0, e_base_friction_ = 0, e_base_work_ = 0, e_av_ = 0, e_wall_ = 0, e_as_ = 0;
   double stage_av_power_ = 0, stage_wall_power_ = 0, stage_mirror_power_ = 0, mirror_force_z_ = 0;
-  std::vector<double> tpower_;  // per thread: av, wall
+  double stage_as_power_ = 0;
+  std::vector<double> tpower_;  // per thread, 5 values: av, wall, mirror fz, mirror power, artificial stress
   Diverged div_;
   long pairs_processed_ = 0, builds_ = 0, corrections_ = 0;
 
@@ -191,7 +203,7 @@ class Solver {
   using UpdateFn = void (*)(Solver&, double, bool);
   RatesFn rates_fn_ = nullptr;
   UpdateFn update_fn_ = nullptr;
-  template <class Kern, bool AV, bool Wall, bool FreeSlip>
+  template <class Kern, bool AV, bool AS, bool Wall, bool FreeSlip>
   friend struct RatesKernel;
   template <bool Plastic, bool Tension>
   friend struct UpdateKernel;

@@ -30,7 +30,7 @@ DATA = Path(__file__).resolve().parents[1] / "data" / "stability"
 CASES = sorted(p for p in DATA.glob("*.toml") if not p.name.startswith("_"))
 SOLVERS = ["dem", "sph"]
 # Cases that exercise one solver only.
-ONLY = {"sph_phi5": "sph", "sph_phi45": "sph", "sph_cohesion": "sph",
+ONLY = {"sph_phi5": "sph", "sph_phi45": "sph", "sph_cohesion": "sph", "sph_cohesion_as": "sph",
         "dem_frictionless": "dem", "dem_e0.1": "dem", "dem_e1": "dem",
         "step_above_limit_dem": "dem", "step_above_limit_sph": "sph"}
 TIMEOUT = 600
