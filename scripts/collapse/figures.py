@@ -409,6 +409,7 @@ def findings(cases, loaded):
 
 # ---------------------------------------------------------------- summary
 METRIC_ROWS = (
+    ("h_0 / h_i (initial column, same surface)", "h0_over_hi", None),
     ("h_f / h_i", "hf_over_hi", "hf_over_hi"),
     ("h_f / r_i", "hf_over_ri", "h_f"),
     ("h_corner / h_i (r = r_i - s)", "hcorner_over_hi", None),

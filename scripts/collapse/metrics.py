@@ -338,7 +338,7 @@ def lube_runout(a):
 def run_metrics(run, with_history=True):
     """Every metric of one run file (path or RunFile) as a dict.
 
-    Keys: solver, case_name, status, a, r_i, h_i, size, h_f, hf_over_hi,
+    Keys: solver, case_name, status, a, r_i, h_i, size, h_0, h0_over_hi, h_f, hf_over_hi,
     hf_over_ri, h_corner, r_f, rf_over_ri, t_f, t_f_method, E_pi, E_pf,
     dE_over_Epi, wall_clock_seconds, steps, particles, and (with_history)
     history = dict(t, t_n, h_center_over_hi, h_corner_over_hi) per frame,
@@ -387,11 +387,15 @@ def run_metrics(run, with_history=True):
             out["h_f"] = prof.centre
             out["h_corner"] = prof.at(corner_radius(geo))
             out["r_f"] = prof.runout()
+            # the initial column measured the same way: how far the surface
+            # convention (sphere tops, dx/2) puts h(0) from the nominal h_i
+            out["h_0"] = frame_profile(rf.frame(0), solver, geo["size"]).centre
         else:
             prof = None
-            out["h_f"] = out["h_corner"] = out["r_f"] = math.nan
+            out["h_f"] = out["h_corner"] = out["r_f"] = out["h_0"] = math.nan
         out["profile_final"] = prof
         out["hf_over_hi"] = out["h_f"] / geo["h_i"]
+        out["h0_over_hi"] = out["h_0"] / geo["h_i"]
         out["hf_over_ri"] = out["h_f"] / geo["r_i"]
         out["rf_over_ri"] = out["r_f"] / geo["r_i"]
         out["hcorner_over_hi"] = out["h_corner"] / geo["h_i"]
