@@ -129,7 +129,8 @@ def test_missing_outputs_are_na(tmp_path):
 
 
 def test_up_to_date_decision(tmp_path):
-    """A completed output with a matching sidecar is reused; a changed case is not."""
+    """A completed output with a matching sidecar is reused, also after a
+    comment is added to its case; a case whose values changed is not."""
     import importlib.machinery
     import importlib.util
     loader = importlib.machinery.SourceFileLoader("compare_mod", os.path.join(SCRIPTS, "compare"))
@@ -138,6 +139,11 @@ def test_up_to_date_decision(tmp_path):
     loader.exec_module(cmp)
     set_dir, res = make_set(tmp_path, solvers=("sph",))
     case = str(set_dir / "a1.0.toml")
+    # a loadable case (the demo's, resolved into one file), so that the
+    # fingerprint is that of its values
+    from collapse.case import case_toml, load_case
+    with open(case, "w") as f:
+        f.write(case_toml(load_case(os.path.join(ROOT, "cases", "demo", "a1.0.toml"))))
     assert cmp.up_to_date(str(res), "sph", "a1.0", case) == (False, "no sidecar")
     with open(cmp.sidecar_path(str(res), "sph", "a1.0"), "w") as f:
         json.dump({"case_sha256": cmp.case_sha256(case)}, f)
@@ -146,7 +152,11 @@ def test_up_to_date_decision(tmp_path):
     assert cmp.up_to_date(str(res), "sph", "a1.0", case) == (True, "up to date")
     with open(case, "a") as f:
         f.write("# edited\n")
-    os.utime(out, (os.path.getmtime(case) + 10,) * 2)
+    assert cmp.up_to_date(str(res), "sph", "a1.0", case) == (True, "up to date")
+    with open(case) as f:
+        text = f.read()
+    with open(case, "w") as f:
+        f.write(text.replace("t_max = 1.0", "t_max = 1.5"))
     assert cmp.up_to_date(str(res), "sph", "a1.0", case) == (False, "case changed")
     # a killed run is never up to date
     write_fake_run(str(out), "sph", 1.0, status="running")
