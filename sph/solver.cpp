@@ -101,7 +101,9 @@ struct RatesKernel {
 #pragma omp barrier
       const int* list = s.pl_.lists[t].data();
       const long* begin = s.pl_.begin.data();
-      for (long i = b; i < e; ++i) {
+      // the pair loop runs over the thread's own pair lists: the ranges the
+      // lists were built for (balanced by pair count), not the even split
+      for (long i = s.pl_.range[t]; i < s.pl_.range[t + 1]; ++i) {
         const double xi = P[3 * i], yi = P[3 * i + 1], zi = P[3 * i + 2];
         const double vxi = V[3 * i], vyi = V[3 * i + 1], vzi = V[3 * i + 2];
         const double rhoi = R[i], iri = inv_rho[i];
@@ -816,6 +818,39 @@ void Solver::rebuild() {
   const double cut2 = cutoff_ * cutoff_;
   const int T = threads_;
   for (int t = 0; t <= T; ++t) pl_.range[t] = n * t / T;
+  build_pair_lists(cut2);
+  if (T > 1) {
+    // Balance the threads by pair count: an even split by particle count
+    // gave thread 0 the base layer with all its mirror pairs (54 % of the
+    // pair work with 2 threads on the paper's a = 2 column). The new ranges
+    // depend on the current state only, so a resumed run builds the same.
+    long total = 0;
+    for (long i = 0; i < n; ++i) total += pl_.n_mat[i] + pl_.n_mirror[i] + pl_.n_wall[i];
+    std::vector<long> r(T + 1, 0);
+    r[T] = n;
+    long acc = 0, i = 0;
+    for (int t = 1; t < T; ++t) {
+      const long target = total * t / T;
+      while (i < n && acc + pl_.n_mat[i] + pl_.n_mirror[i] + pl_.n_wall[i] <= target) {
+        acc += pl_.n_mat[i] + pl_.n_mirror[i] + pl_.n_wall[i];
+        ++i;
+      }
+      r[t] = i;
+    }
+    bool differ = false;
+    for (int t = 0; t <= T; ++t) differ = differ || std::labs(r[t] - pl_.range[t]) > n / (50 * T);
+    if (differ) {
+      for (int t = 0; t <= T; ++t) pl_.range[t] = r[t];
+      build_pair_lists(cut2);
+    }
+  }
+  ref_pos_ = pos_;
+  ref_wall_radius_ = wall_radius();
+  need_rebuild_ = false;
+}
+
+void Solver::build_pair_lists(double cut2) {
+  const int T = threads_;
 #pragma omp parallel num_threads(T)
   {
     const int t = omp_get_thread_num();
@@ -873,9 +908,6 @@ void Solver::rebuild() {
       list.insert(list.end(), walls.begin(), walls.end());
     }
   }
-  ref_pos_ = pos_;
-  ref_wall_radius_ = wall_radius();
-  need_rebuild_ = false;
 }
 
 bool Solver::check_state() {

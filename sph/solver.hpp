@@ -149,6 +149,7 @@ class Solver {
 
  private:
   void rebuild();
+  void build_pair_lists(double cut2);  // for the thread ranges in pl_.range
   void refresh_extras(double t, bool half);
   void rates(bool half);
   void update(double dt, bool predictor);
