@@ -27,6 +27,11 @@ inline void thread_range(long n, int T, int t, long& b, long& e) {
 }  // namespace
 
 // ---------------------------------------------------------------- pair loop
+// Per-thread partial sums of a stage, in Solver::tpower_: artificial
+// viscosity power, wall power, mirror force z, mirror power, artificial
+// stress power.
+constexpr int kPowers = 5;
+
 // Adds the artificial stress A = fn (R_i + R_j) of a pair to its summed
 // stress term (sxx ... syz) and returns (A g) . w, the pair force's power per
 // m^2 for the velocity w it acts on.
@@ -302,11 +307,11 @@ struct RatesKernel {
         Li[3] += l3; Li[4] += l4; Li[5] += l5;
         Li[6] += l6; Li[7] += l7; Li[8] += l8;
       }
-      s.tpower_[5 * t] = av_power;
-      s.tpower_[5 * t + 1] = wall_power;
-      s.tpower_[5 * t + 2] = mirror_fz * m;
-      s.tpower_[5 * t + 3] = mirror_power;
-      s.tpower_[5 * t + 4] = as_power;
+      s.tpower_[kPowers * t] = av_power;
+      s.tpower_[kPowers * t + 1] = wall_power;
+      s.tpower_[kPowers * t + 2] = mirror_fz * m;
+      s.tpower_[kPowers * t + 3] = mirror_power;
+      s.tpower_[kPowers * t + 4] = as_power;
 #pragma omp barrier
       // reduce into thread 0's buffers, in thread order (deterministic)
       if (T > 1) {
@@ -336,11 +341,11 @@ struct RatesKernel {
     }
     double avp = 0, wp = 0, fz = 0, mp = 0, asp = 0;
     for (int u = 0; u < T; ++u) {
-      avp += s.tpower_[5 * u];
-      wp += s.tpower_[5 * u + 1];
-      fz += s.tpower_[5 * u + 2];
-      mp += s.tpower_[5 * u + 3];
-      asp += s.tpower_[5 * u + 4];
+      avp += s.tpower_[kPowers * u];
+      wp += s.tpower_[kPowers * u + 1];
+      fz += s.tpower_[kPowers * u + 2];
+      mp += s.tpower_[kPowers * u + 3];
+      asp += s.tpower_[kPowers * u + 4];
     }
     s.stage_as_power_ = asp;
     s.stage_mirror_power_ = mp;
@@ -613,7 +618,7 @@ void Solver::set_particles(const std::vector<double>& pos, const std::vector<dou
   tacc_.assign(threads_, std::vector<double>(3 * n_));
   tdrho_.assign(threads_, std::vector<double>(n_));
   tL_.assign(threads_, std::vector<double>(9 * n_));
-  tpower_.assign(5 * threads_, 0.0);
+  tpower_.assign(kPowers * threads_, 0.0);
   if (p_.artificial_stress > 0) {
     asR_.assign(6 * n_, 0.0);
     astens_.assign(n_, 0);
@@ -815,38 +820,50 @@ void Solver::rebuild() {
       if (ecell_of_[k] >= 0) eorder_[static_cast<long>(cur[ecell_of_[k]]++)] = static_cast<int>(k);
   }
   // ---- pair lists
-  const double cut2 = cutoff_ * cutoff_;
-  const int T = threads_;
-  for (int t = 0; t <= T; ++t) pl_.range[t] = n * t / T;
-  build_pair_lists(cut2);
-  if (T > 1) {
-    // Balance the threads by pair count: an even split by particle count
-    // gave thread 0 the base layer with all its mirror pairs (54 % of the
-    // pair work with 2 threads on the paper's a = 2 column). The new ranges
-    // depend on the current state only, so a resumed run builds the same.
-    long total = 0;
-    for (long i = 0; i < n; ++i) total += pl_.n_mat[i] + pl_.n_mirror[i] + pl_.n_wall[i];
-    std::vector<long> r(T + 1, 0);
-    r[T] = n;
-    long acc = 0, i = 0;
-    for (int t = 1; t < T; ++t) {
-      const long target = total * t / T;
-      while (i < n && acc + pl_.n_mat[i] + pl_.n_mirror[i] + pl_.n_wall[i] <= target) {
-        acc += pl_.n_mat[i] + pl_.n_mirror[i] + pl_.n_wall[i];
-        ++i;
-      }
-      r[t] = i;
-    }
-    bool differ = false;
-    for (int t = 0; t <= T; ++t) differ = differ || std::labs(r[t] - pl_.range[t]) > n / (50 * T);
-    if (differ) {
-      for (int t = 0; t <= T; ++t) pl_.range[t] = r[t];
-      build_pair_lists(cut2);
-    }
-  }
+  balance_thread_ranges();
+  build_pair_lists(cutoff_ * cutoff_);
   ref_pos_ = pos_;
   ref_wall_radius_ = wall_radius();
   need_rebuild_ = false;
+}
+
+void Solver::balance_thread_ranges() {
+  // Thread t builds and evaluates the pair lists of particles
+  // [range[t], range[t+1]). An even split by particle count gave thread 0
+  // the base layer with all its mirror pairs (54 % of the pair work with 2
+  // threads on the paper's a = 2 column), so the split is by estimated pair
+  // work instead: a particle's candidates are the material particles of its
+  // 27 cells (half of them: half lists) and the extras there. From the cell
+  // counts of the current state only, so a resumed run splits the same way.
+  const long n = static_cast<long>(n_);
+  const int T = threads_;
+  pl_.range[0] = 0;
+  pl_.range[T] = n;
+  if (T == 1) return;
+  const long nc = grid_.ncell;
+  const int* d = grid_.dims;
+  std::vector<long>& wcell = cell_work_;
+  wcell.assign(nc, 0);
+  for (int z = 0; z < d[2]; ++z)
+    for (int y = 0; y < d[1]; ++y)
+      for (int x = 0; x < d[0]; ++x) {
+        long w = 0;
+        for (int z2 = std::max(z - 1, 0); z2 <= std::min(z + 1, d[2] - 1); ++z2)
+          for (int y2 = std::max(y - 1, 0); y2 <= std::min(y + 1, d[1] - 1); ++y2)
+            for (int x2 = std::max(x - 1, 0); x2 <= std::min(x + 1, d[0] - 1); ++x2) {
+              const long c = (static_cast<long>(z2) * d[1] + y2) * d[0] + x2;
+              w += (cstart_[c + 1] - cstart_[c]) + 2 * (ecstart_[c + 1] - ecstart_[c]);
+            }
+        wcell[(static_cast<long>(z) * d[1] + y) * d[0] + x] = w;  // twice the estimate
+      }
+  long total = 0;
+  for (long i = 0; i < n; ++i) total += wcell[cell_of_[i]];
+  long acc = 0, i = 0;
+  for (int t = 1; t < T; ++t) {
+    const long target = total * t / T;
+    while (i < n && acc + wcell[cell_of_[i]] <= target) acc += wcell[cell_of_[i++]];
+    pl_.range[t] = i;
+  }
 }
 
 void Solver::build_pair_lists(double cut2) {

@@ -149,6 +149,7 @@ class Solver {
 
  private:
   void rebuild();
+  void balance_thread_ranges();       // sets pl_.range
   void build_pair_lists(double cut2);  // for the thread ranges in pl_.range
   void refresh_extras(double t, bool half);
   void rates(bool half);
@@ -187,7 +188,7 @@ class Solver {
   std::size_t nm_ = 0, nw_ = 0;
   // neighbour search
   CellGrid grid_;
-  std::vector<long> cstart_, ecstart_;
+  std::vector<long> cstart_, ecstart_, cell_work_;  // cell_work_: pair work estimate per cell (thread balance)
   std::vector<int> cell_of_, ecell_of_, order_, eorder_;
   std::vector<double> scratch_;
   std::vector<long> scratch_id_;
@@ -196,7 +197,7 @@ class Solver {
   double e_flow_ = 0, e_return_ = 0, e_base_friction_ = 0, e_base_work_ = 0, e_av_ = 0, e_wall_ = 0, e_as_ = 0;
   double stage_av_power_ = 0, stage_wall_power_ = 0, stage_mirror_power_ = 0, mirror_force_z_ = 0;
   double stage_as_power_ = 0;
-  std::vector<double> tpower_;  // per thread, 5 values: av, wall, mirror fz, mirror power, artificial stress
+  std::vector<double> tpower_;  // per thread, kPowers values (solver.cpp)
   Diverged div_;
   long pairs_processed_ = 0, builds_ = 0, corrections_ = 0;
 

@@ -15,6 +15,7 @@
 #include <random>
 #include <vector>
 
+#include "elastic_box.hpp"
 #include "sph/artificial_stress_Gray2001.hpp"
 #include "sph/kernel_cubic_spline.hpp"
 #include "sph/solver.hpp"
@@ -93,26 +94,10 @@ struct LayerResult {
 LayerResult tension_layer(double epsilon) {
   const double dx = 1e-3;
   const int nxy = 10, nz = 6;
-  sph::SolverParams p;
-  p.kernel = sph::KernelKind::cubic_spline;
-  p.dx = dx;
-  p.h = 1.2 * dx;
-  p.rho0 = 1500;
-  p.mass = p.rho0 * dx * dx * dx;
-  p.K = 1e6;
-  p.G = 3 * p.K * (1 - 2 * 0.3) / (2 * (1 + 0.3));
-  p.plastic = false;
+  sph::SolverParams p = sph_test::elastic_box(sph::KernelKind::cubic_spline, dx, 1.2, 1500, 1e6, 0.3, nxy);
   p.av_alpha = 0.1;
-  p.av_beta = 0;
   p.artificial_stress = epsilon;
-  const double cp = std::sqrt((p.K + 4 * p.G / 3) / p.rho0);
-  p.sound_speed = cp;
-  p.cfl = 0.2;
-  p.gravity = 0;
-  p.base = sph::GhostBoundary::Base::free_slip;
-  p.periodic_x = p.periodic_y = true;
-  p.Lx = p.Ly = nxy * dx;
-  p.wall = false;
+  const double cp = p.sound_speed;
   p.threads = 1;
   sph::Solver s(p);
   std::mt19937_64 rng(7);
@@ -178,5 +163,5 @@ TEST(ArtificialStress, RemovesTheTensileInstability) {
   EXPECT_EQ(off.as_work, 0.0);
   EXPECT_LT(off.budget_drift_over_work, 0.02);
   EXPECT_GT(std::fabs(on.as_work), on.peak_kinetic) << "the tally should matter to the budget";
-  EXPECT_LT(on.budget_drift_over_work, 0.05);
+  EXPECT_LT(on.budget_drift_over_work, 0.02);
 }

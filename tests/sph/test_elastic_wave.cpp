@@ -10,6 +10,7 @@
 #include <cmath>
 #include <vector>
 
+#include "elastic_box.hpp"
 #include "sph/solver.hpp"
 
 namespace {
@@ -50,25 +51,8 @@ Peak find_peak(const sph::Solver& s, double dx, int nz, double z_from) {
 double measured_speed(sph::KernelKind kernel, double h_over_dx) {
   const double dx = 1e-3;
   const int nxy = 6, nz = 180;
-  sph::SolverParams p;
-  p.kernel = kernel;
-  p.dx = dx;
-  p.h = h_over_dx * dx;
-  p.rho0 = 1540;
-  p.mass = p.rho0 * dx * dx * dx;
-  p.K = 5e6;
-  p.G = 3 * p.K * (1 - 2 * 0.3) / (2 * (1 + 0.3));
-  p.plastic = false;
-  p.av_alpha = 0;
-  p.av_beta = 0;
-  const double cp = std::sqrt((p.K + 4 * p.G / 3) / p.rho0);
-  p.sound_speed = cp;
-  p.cfl = 0.2;
-  p.gravity = 0;
-  p.base = sph::GhostBoundary::Base::free_slip;
-  p.periodic_x = p.periodic_y = true;
-  p.Lx = p.Ly = nxy * dx;
-  p.wall = false;
+  sph::SolverParams p = sph_test::elastic_box(kernel, dx, h_over_dx, 1540, 5e6, 0.3, nxy);
+  const double cp = p.sound_speed;
   p.threads = 2;
   sph::Solver s(p);
   std::vector<double> pos, sig;
