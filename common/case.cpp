@@ -624,6 +624,7 @@ Case resolve(Flat f, const std::string& top_file) {
   d.ks_wall = num(f, "dem.ks_wall");
   d.rotational_resistance = num(f, "dem.rotational_resistance");
   d.porosity = num(f, "dem.porosity");
+  d.packing_friction_guess = num(f, "dem.packing_friction_guess");
   d.dt_fraction = num(f, "dem.dt_fraction");
   d.seed = std::get<long>(f.at("dem.seed").value);
   d.tallies = std::get<bool>(f.at("dem.tallies").value);
@@ -822,6 +823,7 @@ std::vector<std::pair<std::string, Value>> resolved_keys(const Case& c) {
        : d.rotational_resistance_reference == RotationalResistanceReference::step ? Value(std::string("step"))
                                                                                    : Value(std::string("pfc_auto"))},
       {"dem.porosity", d.porosity},
+      {"dem.packing_friction_guess", d.packing_friction_guess},
       {"dem.dt_fraction", d.dt_fraction},
       {"dem.dt", d.dt},
       {"dem.seed", d.seed},

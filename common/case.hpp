@@ -71,6 +71,7 @@ struct DemParams {
   double restitution = 0.75, wall_restitution = 0.75;
   double kn = 0, ks = 0, kn_wall = 0, ks_wall = 0;
   double rotational_resistance = 0.95, porosity = 0.42;
+  double packing_friction_guess = 0.0;  // first try of the porosity search
   RotationalResistanceReference rotational_resistance_reference = RotationalResistanceReference::pfc_auto;
   double dt_fraction = 0.02;
   bool dt_given = false;

@@ -403,6 +403,7 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
   key += "\nbox_r=" + fmt(box_r) + "\n";
   // the packing procedure of this driver (change the tag when it changes)
   key += "procedure=mu_pack search v3, target " + fmt(p.porosity) + "\n";
+  if (p.packing_friction_guess != 0) key += "first try mu_pack=" + fmt(p.packing_friction_guess) + "\n";
   for (size_t i = 1; i + 2 < liggghts_args.size(); ++i)  // -var overrides
     if (!strcmp(liggghts_args[i], "-var") || !strcmp(liggghts_args[i], "-v"))
       key += std::string("-var ") + liggghts_args[i + 1] + "=" + liggghts_args[i + 2] + "\n";
@@ -531,32 +532,46 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
     if (fixed_mu) {
       attempt(mu_fixed);
     } else {
-      // mu_pack = 0 first; if that is too dense, a first guess from the
+      // The first try at dem.packing_friction_guess (0: the densest
+      // pouring). Too dense: more friction, too loose: less; before the
+      // target is bracketed, secant steps through the last two tries (the
       // slope d(porosity)/d(mu_pack) ~ 0.3 measured near 0 on the demo and
-      // stability columns, then secant steps, regula falsi (Illinois) once
-      // the target is bracketed; mu_pack stays in [0, mu_max].
-      Try a = attempt(0.0);
-      if (a.phi < target - tol) {
-        Try lo = a, hi{-1, 0, 0, 0};
-        double mu = std::min(mu_max, std::max(0.01, (target - a.phi) / 0.3));
+      // stability columns for the first step), then regula falsi (Illinois).
+      // mu_pack stays in [0, mu_max]; mu_pack = 0 is as dense as it gets.
+      Try a = attempt(p.packing_friction_guess);
+      if (a.phi < target - tol || (a.phi > target + tol && a.mu > 0)) {
+        const bool dense = a.phi < target;
+        Try lo = dense ? a : Try{-1, 0, 0, 0}, hi = dense ? Try{-1, 0, 0, 0} : a;
+        double mu = dense ? std::min(mu_max, std::max(0.01, a.mu + (target - a.phi) / 0.3))
+                          : std::max(0.0, a.mu + (target - a.phi) / 0.3);
         int side = 0;
-        double flo = lo.phi - target, fhi = 0;
+        double flo = lo.phi - target, fhi = hi.phi - target;
         while (static_cast<int>(tries.size()) < max_tries && best_err > tol) {
           Try t = attempt(mu);
           const double ft = t.phi - target;
-          if (hi.mu < 0 && ft > 0) {
-            hi = t;
-            fhi = ft;
-          } else if (hi.mu < 0) {
-            // not bracketed yet: secant through the last two dense tries
+          const bool bracketed = (lo.mu >= 0 || ft < 0) && (hi.mu >= 0 || ft > 0);
+          if (!bracketed) {
+            // one side only: secant through the last two tries
             const Try& q = tries[tries.size() - 2];
             const double slope = (t.phi - q.phi) / (t.mu - q.mu);
-            lo = t;
-            flo = ft;
-            if (t.mu >= mu_max) break;
-            mu = slope > 0.05 ? t.mu + (target - t.phi) / slope : 2 * t.mu;
-            mu = std::min(mu_max, std::max(mu, 1.1 * t.mu));
+            if (ft < 0) {
+              lo = t;
+              flo = ft;
+              if (t.mu >= mu_max) break;
+              mu = slope > 0.05 ? t.mu + (target - t.phi) / slope : 2 * t.mu;
+              mu = std::min(mu_max, std::max(mu, 1.1 * t.mu));
+            } else {
+              hi = t;
+              fhi = ft;
+              if (t.mu <= 0) break;
+              mu = slope > 0.05 ? t.mu + (target - t.phi) / slope : 0.5 * t.mu;
+              mu = std::max(0.0, std::min(mu, 0.9 * t.mu));
+            }
             continue;
+          }
+          if (lo.mu < 0 || hi.mu < 0) {
+            // this try brackets the target for the first time
+            if (ft < 0) { lo = t; flo = ft; } else { hi = t; fhi = ft; }
           } else if (ft < 0) {
             lo = t; flo = ft;
             if (side == -1) fhi *= 0.5;

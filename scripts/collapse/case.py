@@ -31,7 +31,7 @@ import os
 import tomllib
 from pathlib import Path
 
-__all__ = ["CaseError", "load_case", "load_schema", "schema_markdown", "case_toml", "SCHEMA_PATH",
+__all__ = ["CaseError", "load_case", "load_schema", "schema_markdown", "case_toml", "SCHEMA_PATH", "estimated_run_seconds",
            "build_dir"]
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -198,3 +198,18 @@ def case_toml(resolved: dict, overrides: dict | None = None) -> str:
         out += [f"[{sec}]"] + lines + [""]
     return "\n".join(out)
 
+
+
+# Single-core cost of one particle-step in the production phases, measured
+# on the project's 2-core machine (2026-12-16, paper columns): DEM collapse
+# about 1e7 particle-steps/s, SPH about 4e5 (material, ghost and wall
+# particles together). Only used to order runs, longest first.
+_SECONDS_PER_PARTICLE_STEP = {"dem": 1.0e-7, "lammps": 1.0e-7, "sph": 2.5e-6}
+
+
+def estimated_run_seconds(resolved: dict, solver: str) -> float:
+    """A rough single-core run time to t_max: particles x steps x the cost
+    of a particle-step. A scheduler that starts the longest runs first keeps
+    the last core from running alone at the end."""
+    d = resolved["derived"]["sph" if solver == "sph" else "dem"]
+    return d["n_particles"] * d["steps_to_t_max"] * _SECONDS_PER_PARTICLE_STEP.get(solver, 1e-7)

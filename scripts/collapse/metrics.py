@@ -486,6 +486,9 @@ def run_metrics(run, with_history=True):
         out["hf_over_ri"] = out["h_f"] / geo["r_i"]
         out["rf_over_ri"] = out["r_f"] / geo["r_i"]
         out["hcorner_over_hi"] = out["h_corner"] / geo["h_i"]
+        # the friction share of the dissipation at the end of the run
+        share_f = friction_share(s) if rf.has_series("dissipated_friction") else np.zeros(0)
+        out["Ef_over_Ed"] = float(share_f[-1]) if len(share_f) else math.nan
         if with_history:
             tn_scale = t_f if (np.isfinite(t_f) and t_f > 0) else math.nan
             ht, hc, hk = [], [], []

@@ -15,8 +15,8 @@ using collapse::load_case;
 static const fs::path kSource = COLLAPSE_SOURCE_DIR;
 
 TEST(CaseReader, PaperCaseSharesTheBaseMaterial) {
-  auto c = load_case((kSource / "cases/paper/a2.0.toml").string());
-  EXPECT_EQ(c.name, "paper_a2.0");
+  auto c = load_case((kSource / "cases/paper_strict/a2.0.toml").string());
+  EXPECT_EQ(c.name, "paper_strict_a2.0");
   EXPECT_DOUBLE_EQ(c.geometry.r_i, 5.68e-3);
   EXPECT_DOUBLE_EQ(c.geometry.h_i, 2.0 * 5.68e-3);
   EXPECT_DOUBLE_EQ(c.dem.kn, 22000.0);          // from the case
@@ -27,7 +27,7 @@ TEST(CaseReader, PaperCaseSharesTheBaseMaterial) {
 }
 
 TEST(CaseReader, DerivedDemQuantities) {
-  auto c = load_case((kSource / "cases/paper/a0.55.toml").string());
+  auto c = load_case((kSource / "cases/paper_strict/a0.55.toml").string());
   const double m = 2650.0 * M_PI * std::pow(3.2e-4, 3) / 6.0;
   EXPECT_NEAR(c.dem.mass, m, 1e-12 * m);
   // With the damping of e = 0.75 a contact rebounds at exactly e: check
@@ -93,7 +93,7 @@ TEST(CaseReader, LatticeCountWithoutStoring) {
 }
 
 TEST(CaseReader, CaseStoredAsTextReadsBackTheSame) {
-  auto c = load_case((kSource / "cases/paper/a0.55.toml").string());
+  auto c = load_case((kSource / "cases/paper_strict/a0.55.toml").string());
   auto d = collapse::load_case_text(c.resolved_toml(), "stored");
   EXPECT_EQ(d.resolved_toml(), c.resolved_toml());
   EXPECT_EQ(d.dem.n_particles, c.dem.n_particles);
@@ -106,7 +106,7 @@ TEST(CaseReader, CaseStoredAsTextReadsBackTheSame) {
 }
 
 TEST(CaseReader, MemoryEstimatesGrowWithTheCounts) {
-  auto c = load_case((kSource / "cases/paper/a2.0.toml").string());
+  auto c = load_case((kSource / "cases/paper_strict/a2.0.toml").string());
   // 38 923 grains of 8 kB over 70 MB; 6320 SPH particles of 1 kB over 20 MB
   EXPECT_DOUBLE_EQ(c.dem.memory_estimate, 70e6 + 8000.0 * c.dem.n_particles);
   EXPECT_DOUBLE_EQ(c.sph.memory_estimate, 20e6 + 1000.0 * c.sph.n_particles);

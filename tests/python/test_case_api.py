@@ -51,23 +51,24 @@ def test_paper_counts_match_the_seed():
     dx = r_i/10 gives 20 layers of 316: the seed's 6280. At a = 0.55 the
     seed's 1884 (6 layers of r_i/10 = 3.4 mm) does not fit h_i = 3.12 mm;
     the case uses dx = h_i/6 so that the lattice fills the column."""
-    c = {a: load_case(SOURCE / f"cases/paper/a{a}.toml")["derived"] for a in ("0.55", "2.0")}
-    assert abs(c["2.0"]["sph"]["n_particles"] - 6280) / 6280 < 0.02
-    assert 1884 <= c["0.55"]["sph"]["n_particles"] <= 1.2 * 1884
-    assert abs(c["0.55"]["dem"]["n_particles"] - 10700) / 10700 < 0.02
-    assert abs(c["2.0"]["dem"]["n_particles"] - 39000) / 39000 < 0.02
+    for set_name in ("paper", "paper_strict"):   # the fast set keeps the counts
+        c = {a: load_case(SOURCE / f"cases/{set_name}/a{a}.toml")["derived"] for a in ("0.55", "2.0")}
+        assert abs(c["2.0"]["sph"]["n_particles"] - 6280) / 6280 < 0.02
+        assert 1884 <= c["0.55"]["sph"]["n_particles"] <= 1.2 * 1884
+        assert abs(c["0.55"]["dem"]["n_particles"] - 10700) / 10700 < 0.02
+        assert abs(c["2.0"]["dem"]["n_particles"] - 39000) / 39000 < 0.02
 
 
 def test_table1_stiffness_in_paper_cases():
     table1 = {"0.55": (14500, 12000, 13000, 11000), "1.0": (17000, 14000, 15000, 12500),
               "2.0": (22000, 18000, 18000, 15000)}
     for a, k in table1.items():
-        d = load_case(SOURCE / f"cases/paper/a{a}.toml")["dem"]
+        d = load_case(SOURCE / f"cases/paper_strict/a{a}.toml")["dem"]
         assert (d["kn"], d["ks"], d["kn_wall"], d["ks_wall"]) == k
 
 
 def test_geometry_and_material_by_hand():
-    c = load_case(SOURCE / "cases/paper/a2.0.toml")
+    c = load_case(SOURCE / "cases/paper_strict/a2.0.toml")
     d = c["derived"]
     r, h = c["geometry"]["r_i"], c["geometry"]["h_i"]
     assert r == 5.68e-3 and h == pytest.approx(2.0 * 5.68e-3, rel=1e-15)
