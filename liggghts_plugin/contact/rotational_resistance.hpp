@@ -29,8 +29,29 @@ inline double rotational_resistance_step_factor(double factor, double dt, double
   return std::pow(factor, dt / dt_ref);
 }
 
-// Fraction of the rotational kinetic energy removed by a step factor f.
+// Fraction of the rotational kinetic energy removed by a step factor f
+// (a free spin).
 inline double rotational_resistance_energy_fraction(double f) { return 1.0 - f * f; }
+
+// As a rate the resistance is a viscous torque, d(omega)/dt = T/I - lambda
+// omega with lambda = -ln(FACTOR)/dt_ref. Over a step dt with the torque T
+// constant its exact solution is
+//
+//     omega(dt) = f omega(0) + g (T dt / I),   f = exp(-lambda dt),
+//                                              g = (1 - f) / (lambda dt),
+//
+// so a free spin decays by f (FACTOR^(dt/dt_ref), as above) and a grain
+// under a steady torque turns at T/(I lambda) whatever the step. Merely
+// multiplying the integrator's omega by f would damp the torque's impulse
+// of the step by f as well: its steady spin, T dt/I f/(1 - f), is 3 times
+// too slow at lambda dt = 2 (a reference step 40 times shorter than the
+// step, as when softened contacts keep the seed's PFC step) and depends on
+// dt. g(f) for the step factor f; 1 at f = 1 (no resistance).
+inline double rotational_resistance_impulse_factor(double f) {
+  const double x = -std::log(f);
+  if (x < 1e-6) return 1.0 - 0.5 * x;  // (1 - e^-x)/x to O(x^2)
+  return (1.0 - f) / x;
+}
 
 }  // namespace contact
 }  // namespace collapse

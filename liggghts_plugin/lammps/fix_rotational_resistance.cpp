@@ -50,8 +50,11 @@ void FixRotationalResistance::init() {
 void FixRotationalResistance::end_of_step() {
   using namespace collapse::contact;
   const double f = rotational_resistance_step_factor(factor_, update->dt, dt_ref_);
-  removed_local_ += rotational_resistance_pass(atom->nlocal, atom->omega, atom->radius, atom->rmass,
-                                               atom->mask, groupbit, f);
+  // per step (dt_ref "step"): the seed's multiplication; as a rate: the
+  // exact viscous torque over the step
+  removed_local_ += rotational_resistance_pass(atom->nlocal, atom->omega, atom->torque, atom->radius,
+                                               atom->rmass, atom->mask, groupbit, f, update->dt,
+                                               dt_ref_ > 0);
 }
 
 double FixRotationalResistance::compute_scalar() {

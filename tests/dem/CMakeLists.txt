@@ -19,3 +19,8 @@ if(TARGET liggghts-collapse)
       ENVIRONMENT "LIGGGHTS_COLLAPSE=$<TARGET_FILE:liggghts-collapse>;COLLAPSE_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endforeach()
 endif()
+
+add_executable(test_dem_rotational_resistance_rate test_rotational_resistance_rate.cpp)
+target_link_libraries(test_dem_rotational_resistance_rate PRIVATE GTest::gtest_main)
+target_include_directories(test_dem_rotational_resistance_rate PRIVATE ${PROJECT_SOURCE_DIR}/liggghts_plugin)
+gtest_discover_tests(test_dem_rotational_resistance_rate TEST_PREFIX dem.rotres. PROPERTIES LABELS dem)

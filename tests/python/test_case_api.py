@@ -59,6 +59,17 @@ def test_paper_counts_match_the_seed():
         assert abs(c["2.0"]["dem"]["n_particles"] - 39000) / 39000 < 0.02
 
 
+def test_paper_rotational_resistance_keeps_the_strict_rate():
+    """cases/paper softens the contacts but keeps the rotational resistance's
+    reference step of the Table 1 material: the pfc_auto step of
+    cases/paper_strict, in seconds."""
+    for a in ("0.55", "1.0", "2.0"):
+        fast = load_case(SOURCE / f"cases/paper/a{a}.toml")
+        strict = load_case(SOURCE / f"cases/paper_strict/a{a}.toml")
+        assert fast["dem"]["rotational_resistance_dt_ref"] == strict["derived"]["dem"]["pfc_auto_dt"]
+        assert fast["derived"]["dem"]["rotational_resistance_dt_ref"] == strict["derived"]["dem"]["rotational_resistance_dt_ref"]
+
+
 def test_table1_stiffness_in_paper_cases():
     table1 = {"0.55": (14500, 12000, 13000, 11000), "1.0": (17000, 14000, 15000, 12500),
               "2.0": (22000, 18000, 18000, 15000)}
