@@ -30,7 +30,8 @@ target_include_directories(collapse_liggghts_styles PUBLIC ${CMAKE_CURRENT_SOURC
 target_include_directories(collapse_liggghts_styles SYSTEM PUBLIC ${LIGGGHTS_INCLUDE_DIR})
 target_link_libraries(collapse_liggghts_styles PUBLIC collapse_contact ${LIGGGHTS_LIBRARY} MPI::MPI_CXX)
 
-add_executable(liggghts-collapse src/driver_main.cpp src/collapse_run.cpp)
+add_executable(liggghts-collapse src/driver_main.cpp src/collapse_run.cpp src/packing.cpp src/checkpoint.cpp
+  src/engine.cpp)
 target_link_libraries(liggghts-collapse PRIVATE collapse_liggghts_styles collapse_common)
 target_compile_definitions(liggghts-collapse PRIVATE
   COLLAPSE_DEM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")

@@ -107,6 +107,23 @@ inline WallOptions parse_wall_options(const std::string& style, bool base_only, 
 }
 
 // Sums of one contact pass (this process).
+// The entries of the wall fix's global vector (index i is f_ID[i+1] in an
+// input script).
+namespace wall_vector {
+enum Entry : int {
+  radius = 0,         // cylinder radius r(t)
+  radial_force,       // sum of the normal forces on the cylinder (N)
+  work,               // cumulative wall work on the particles (J)
+  friction,           // cumulative friction dissipated at the walls
+  damping,            // cumulative damping dissipated at the walls
+  elastic,            // elastic energy stored in the wall contacts
+  cylinder_contacts,  // number of cylinder contacts
+  base_contacts,      // number of base contacts
+  base_force,         // sum of the normal forces on the base (N)
+  size
+};
+}  // namespace wall_vector
+
 struct WallStepSums {
   double radial_force = 0;         // sum of the cylinder's normal forces
   double base_force = 0;           // sum of the base's normal forces

@@ -37,7 +37,8 @@ target_include_directories(collapse_lammps_styles PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_include_directories(collapse_lammps_styles SYSTEM PUBLIC ${_src} ${_src}/GRANULAR)
 target_link_libraries(collapse_lammps_styles PUBLIC collapse_contact LAMMPS::lammps MPI::MPI_CXX)
 
-add_executable(lammps-collapse ../src/driver_main.cpp ../src/collapse_run.cpp)
+add_executable(lammps-collapse ../src/driver_main.cpp ../src/collapse_run.cpp ../src/packing.cpp
+  ../src/checkpoint.cpp ../src/engine.cpp)
 target_link_libraries(lammps-collapse PRIVATE collapse_lammps_styles collapse_common)
 target_compile_definitions(lammps-collapse PRIVATE COLLAPSE_ENGINE="lammps" COLLAPSE_ENGINE_NAME="LAMMPS" COLLAPSE_INSERT_FRACTION=0.15
   COLLAPSE_DEM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")

@@ -27,7 +27,8 @@ FixEnergyBudget::FixEnergyBudget(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, n
       g_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       iarg += 2;
     } else if (strcmp(arg[iarg], "offset") == 0 && iarg + 4 < narg) {
-      for (int q = 0; q < 4; ++q) offset_[q] = utils::numeric(FLERR, arg[iarg + 1 + q], false, lmp);
+      double* term[4] = {&offset_.friction, &offset_.damping, &offset_.rotational_resistance, &offset_.wall_work};
+      for (int q = 0; q < 4; ++q) *term[q] = utils::numeric(FLERR, arg[iarg + 1 + q], false, lmp);
       iarg += 5;
     } else {
       error->all(FLERR, std::string("Illegal fix energy/budget command at ") + arg[iarg] +
@@ -51,7 +52,7 @@ void FixEnergyBudget::init() {
   for (int i = 0; i < modify->nfix; i++) {
     Fix* f = modify->fix[i];
     if (strcmp(f->style, "wall/expanding_cylinder") == 0 || strcmp(f->style, "wall/base_plane") == 0)
-      walls_.push_back(f);
+      walls_.push_back(static_cast<FixWallExpandingCylinder*>(f));
     if (strcmp(f->style, "rotational/resistance") == 0) rotres_.push_back(f);
   }
   step_ = -1;
@@ -59,27 +60,15 @@ void FixEnergyBudget::init() {
 
 void FixEnergyBudget::reduce() {
   using namespace collapse::contact;
-  double loc[kBudgetSize] = {0};
-  budget_state(atom->nlocal, atom->x, atom->v, atom->omega, atom->radius, atom->rmass, atom->mask,
-               groupbit, g_, zref_, loc);
-  auto* pair = dynamic_cast<PairGranLSDBase*>(force->pair);
-  if (pair) {
-    double t[4];
-    pair->local_tallies(t);
-    budget_pair(t, loc);
-  }
-  for (Fix* f : walls_) {
-    double t[4];
-    static_cast<FixWallExpandingCylinder*>(f)->local_tallies(t);
-    budget_wall(t, loc);
-  }
+  double loc[kBudgetSize];
+  budget_local(*atom, groupbit, g_, zref_, dynamic_cast<PairGranLSDBase*>(force->pair), walls_, loc);
   MPI_Allreduce(loc, v_, kBudgetSize, MPI_DOUBLE, MPI_SUM, world);
-  for (Fix* f : rotres_) v_[6] += f->compute_scalar();  // already global
+  for (Fix* f : rotres_) v_[budget::rotational_resistance] += f->compute_scalar();  // already global
   budget_close(offset_, v_);
   step_ = update->ntimestep;
 }
 
-double FixEnergyBudget::compute_scalar() { return compute_vector(8); }
+double FixEnergyBudget::compute_scalar() { return compute_vector(collapse::contact::budget::balance); }
 
 double FixEnergyBudget::compute_vector(int n) {
   if (step_ != update->ntimestep) reduce();

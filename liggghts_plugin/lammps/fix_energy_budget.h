@@ -18,6 +18,8 @@
 
 namespace LAMMPS_NS {
 
+class FixWallExpandingCylinder;
+
 class FixEnergyBudget : public Fix {
  public:
   FixEnergyBudget(LAMMPS* lmp, int narg, char** arg);
@@ -29,10 +31,11 @@ class FixEnergyBudget : public Fix {
  private:
   void reduce();
   double zref_ = 0, g_ = 9.81;
-  double offset_[4] = {0, 0, 0, 0};
+  collapse::contact::CumulativeBudget offset_;
   double v_[collapse::contact::kBudgetSize];
   bigint step_ = -1;
-  std::vector<Fix*> walls_, rotres_;
+  std::vector<FixWallExpandingCylinder*> walls_;
+  std::vector<Fix*> rotres_;
 };
 
 }  // namespace LAMMPS_NS

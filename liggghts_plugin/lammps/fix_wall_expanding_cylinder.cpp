@@ -91,11 +91,14 @@ void FixWallExpandingCylinder::apply(bool update_history) {
   }
 }
 
-void FixWallExpandingCylinder::local_tallies(double out[4]) const {
-  out[0] = work_;
-  out[1] = tally_.friction;
-  out[2] = tally_.damping();
-  out[3] = tally_.elastic;
+collapse::contact::StyleTallies FixWallExpandingCylinder::local_tallies() const {
+  collapse::contact::StyleTallies t;
+  t.wall_work = work_;
+  t.friction = tally_.friction;
+  t.damping_normal = tally_.damping_normal;
+  t.damping_tangential = tally_.damping_tangential;
+  t.elastic = tally_.elastic;
+  return t;
 }
 
 double FixWallExpandingCylinder::compute_scalar() { return compute_vector(2); }
@@ -110,7 +113,7 @@ double FixWallExpandingCylinder::compute_vector(int n) {
     for (int q = 0; q < 8; ++q) reduced_[q + 1] = all[q];
     reduced_step_ = update->ntimestep;
   }
-  if (n < 0 || n >= 9) return 0.0;
+  if (n < 0 || n >= collapse::contact::wall_vector::size) return 0.0;
   return reduced_[n];
 }
 

@@ -17,6 +17,7 @@
 // migrate with their atom between processes.
 #pragma once
 
+#include "contact/energy_budget.hpp"
 #include "contact/wall_expanding_cylinder.hpp"
 #include "fix.h"
 
@@ -41,7 +42,7 @@ class FixWallExpandingCylinder : public Fix {
 
   double radius() const { return radius_; }
   // Local (this process) values: work, friction, damping, elastic.
-  void local_tallies(double out[4]) const;
+  collapse::contact::StyleTallies local_tallies() const;
 
  private:
   void apply(bool update);

@@ -20,6 +20,7 @@
 // read_restart. newton_pair on or off.
 #pragma once
 
+#include "contact/energy_budget.hpp"
 #include "contact/linear_spring_dashpot.hpp"
 #include "contact/pair_options.hpp"
 #include "pair_gran_hooke_history.h"
@@ -33,7 +34,7 @@ class PairGranLSDBase : public PairGranHookeHistory {
   void init_style() override;
   virtual bool tallies_enabled() const = 0;
   // local (this process) tallies: friction, damping normal, damping tangential, elastic
-  virtual void local_tallies(double out[4]) const = 0;
+  virtual collapse::contact::StyleTallies local_tallies() const = 0;
   const collapse::contact::LinearSpringDashpot& law() const { return law_; }
 
  protected:
@@ -47,7 +48,7 @@ class PairGranLSD : public PairGranLSDBase {
   explicit PairGranLSD(LAMMPS* lmp) : PairGranLSDBase(lmp) {}
   void compute(int eflag, int vflag) override;
   bool tallies_enabled() const override { return Tally::enabled; }
-  void local_tallies(double out[4]) const override;
+  collapse::contact::StyleTallies local_tallies() const override;
 
  private:
   Tally tally_;

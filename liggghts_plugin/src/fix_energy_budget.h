@@ -19,9 +19,12 @@
 
 #include <vector>
 
+#include "contact/energy_budget.hpp"
 #include "fix.h"
 
 namespace LAMMPS_NS {
+
+class FixWallExpandingCylinder;
 
 class FixEnergyBudget : public Fix {
  public:
@@ -34,10 +37,11 @@ class FixEnergyBudget : public Fix {
  private:
   void reduce();
   double zref_ = 0, g_ = 9.81;
-  double offset_[4] = {0, 0, 0, 0};
-  double v_[13];
+  collapse::contact::CumulativeBudget offset_;
+  double v_[collapse::contact::kBudgetSize];
   bigint step_ = -1;
-  std::vector<Fix*> walls_, rotres_;
+  std::vector<FixWallExpandingCylinder*> walls_;
+  std::vector<Fix*> rotres_;
 };
 
 }  // namespace LAMMPS_NS

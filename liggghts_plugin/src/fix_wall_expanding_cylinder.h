@@ -33,6 +33,7 @@
 // law runs with the NoTally policy (no energy bookkeeping; 3-6 stay 0).
 #pragma once
 
+#include "contact/energy_budget.hpp"
 #include "contact/wall_expanding_cylinder.hpp"
 #include "fix.h"
 
@@ -57,7 +58,7 @@ class FixWallExpandingCylinder : public Fix {
 
   double radius() const { return radius_; }
   // Local (this process) values: work, friction, damping, elastic.
-  void local_tallies(double out[4]) const;
+  collapse::contact::StyleTallies local_tallies() const;
 
  private:
   void apply(bool update);

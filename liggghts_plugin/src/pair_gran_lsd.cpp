@@ -75,11 +75,13 @@ int64_t PairGranLSD<Tally>::hashcode() {
 }
 
 template <class Tally>
-void PairGranLSD<Tally>::local_tallies(double out[4]) const {
-  out[0] = tally_.friction;
-  out[1] = tally_.damping_normal;
-  out[2] = tally_.damping_tangential;
-  out[3] = tally_.elastic;
+collapse::contact::StyleTallies PairGranLSD<Tally>::local_tallies() const {
+  collapse::contact::StyleTallies t;
+  t.friction = tally_.friction;
+  t.damping_normal = tally_.damping_normal;
+  t.damping_tangential = tally_.damping_tangential;
+  t.elastic = tally_.elastic;
+  return t;
 }
 
 template <class Tally>

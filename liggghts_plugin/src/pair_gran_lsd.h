@@ -17,6 +17,7 @@
 // default off: the spring is reset when the spheres separate (Cundall-Strack).
 #pragma once
 
+#include "contact/energy_budget.hpp"
 #include "pair_gran.h"
 #include "contact/linear_spring_dashpot.hpp"
 #include "contact/pair_options.hpp"
@@ -29,7 +30,7 @@ class PairGranLSDBase : public PairGran {
   explicit PairGranLSDBase(LAMMPS* lmp) : PairGran(lmp) {}
   virtual bool tallies_enabled() const = 0;
   // local (this process) tallies: friction, damping normal, damping tangential, elastic
-  virtual void local_tallies(double out[4]) const = 0;
+  virtual collapse::contact::StyleTallies local_tallies() const = 0;
   const collapse::contact::LinearSpringDashpot& law() const { return law_; }
   double restitution() const { return e_; }
 
@@ -52,7 +53,7 @@ class PairGranLSD : public PairGranLSDBase {
   int64_t hashcode() override;
   double stressStrainExponent() override { return 1.0; }
   bool tallies_enabled() const override { return Tally::enabled; }
-  void local_tallies(double out[4]) const override;
+  collapse::contact::StyleTallies local_tallies() const override;
 
  protected:
   void compute_force(int eflag, int vflag, int addflag) override;

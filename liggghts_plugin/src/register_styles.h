@@ -11,7 +11,7 @@ namespace LAMMPS_NS { class LAMMPS; }
 namespace collapse {
 void register_liggghts_styles(LAMMPS_NS::LAMMPS* lmp);
 // The engine-neutral entry the shared driver (driver_main.cpp,
-// collapse_run.cpp) calls: defined by each engine's adapters, here
+// engine.cpp) calls: defined by each engine's adapters, here
 // (register_styles.cpp, LIGGGHTS) and in ../lammps/register_styles.cpp.
 void register_styles(LAMMPS_NS::LAMMPS* lmp);
 }

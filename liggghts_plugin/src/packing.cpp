@@ -1,0 +1,278 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+#include "packing.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iostream>
+
+#include "atom.h"
+#include "common/case.hpp"
+#include "contact/energy_budget.hpp"
+#include "lammps.h"
+#include "update.h"
+
+namespace collapse {
+namespace dem {
+
+namespace {
+
+// The fingerprint: every variable that changes the packing, the packing
+// scripts' text, the procedure's tag and the -var overrides.
+std::string packing_key(const PackingSetup& s) {
+  std::string key;
+  for (auto& kv : s.vars)
+    if (kv.first != "scripts" && kv.first != "packfile" && kv.first != "wall_speed" &&
+        kv.first != "wall_kind" && kv.first != "wall_height" && kv.first != "box_r" &&
+        kv.first != "tallies" && kv.first != "volume_limit")  // these do not change the packing
+      key += kv.first + "=" + kv.second + "\n";
+  key += "pack.in=" + std::to_string(std::hash<std::string>{}(read_text(s.scripts_dir + "/pack.in") +
+                                                               read_text(s.scripts_dir + "/common.in")));
+  key += "\nbox_r=" + fmt(s.box_r) + "\n";
+  // the packing procedure of this driver (change the tag when it changes)
+  key += "procedure=mu_pack search v3, target " + fmt(s.c->dem.porosity) + "\n";
+  for (size_t i = 1; i + 2 < s.args.size(); ++i)  // -var overrides
+    if (!strcmp(s.args[i], "-var") || !strcmp(s.args[i], "-v"))
+      key += std::string("-var ") + s.args[i + 1] + "=" + s.args[i + 2] + "\n";
+  return key;
+}
+
+// Mean centre height of the spheres (rank-0 data).
+double mean_centre_height(const Gathered& g) {
+  if (g.n == 0) return 0;
+  double z_mean = 0;
+  for (size_t k = 0; k < g.n; ++k) z_mean += g.x[3 * k + 2];
+  return z_mean / static_cast<double>(g.n);
+}
+
+// One packing with friction mu_pack (pair and walls) during the settling.
+struct Try {
+  double mu, phi, h, t;  // mu_pack, porosity, height, settling time
+};
+
+class PackingSearch {
+ public:
+  explicit PackingSearch(const PackingSetup& s)
+      : s_(s), c_(*s.c), me_(rank()), n_packed_(s.c->dem.n_particles),
+        packfile_(s.out_dir + "/packing.restart"), tryfile_(s.out_dir + "/packing.try.restart") {}
+  Try run();
+  void write_json(const std::string& key) const;
+
+ private:
+  static constexpr double kTolerance = 0.005;  // |porosity - target| that ends the search
+
+  Try pack_once(double mu_pack, const std::string& file);
+  Try attempt(double mu);
+  void search_mu(const Try& dense);
+
+  const PackingSetup& s_;
+  const Case& c_;
+  const int me_;
+  long n_packed_;
+  const std::string packfile_, tryfile_;
+  std::vector<Try> tries_;
+  double best_err_ = 1e300;
+  Try best_{0, 0, 0, 0};
+};
+
+// Settles one pouring with friction mu_pack, writes the restart file `file`
+// and measures porosity and height.
+Try PackingSearch::pack_once(double mu_pack, const std::string& file) {
+  const long n = c_.dem.n_particles;
+  const double d = c_.dem.d_p, r_i = c_.geometry.r_i;
+  const double vp = M_PI / 6 * d * d * d;
+  const double t_fall = std::sqrt(2 * s_.ins_zhi / c_.gravity);
+  // at rest: E_k + E_rot below this fraction of the collapse's settled threshold
+  const double ke_rest_fraction = 0.1;
+  Vars v = s_.vars;
+  for (auto& kv : v)
+    if (kv.first == "mu_pack") kv.second = fmt(mu_pack);
+  const std::string log = s_.out_dir + "/log.packing." COLLAPSE_ENGINE;
+  enter_stage("packing the column (mu_pack " + fmt(mu_pack) + ")", "dem.d_p, dem.porosity, dem.kn, dem.seed", log);
+  Instance L(s_.args, log, v);
+  L.file(s_.scripts_dir + "/pack.in");
+  const long natoms = L.natoms();
+  if (natoms != n && me_ == 0) std::cerr << "warning: inserted " << natoms << " of " << n << " spheres\n";
+  n_packed_ = natoms;
+  const double dtp = L.lmp->update->dt;
+  const long chunk = std::max(1L, static_cast<long>(std::lround(0.01 / dtp)));
+  // by t_fall the highest sphere has reached the pile (it falls from
+  // ins_zhi); from then on the kinetic energy decides
+  const double t_min = t_fall, t_max_pack = std::max(1.0, 40 * t_fall);
+  while (true) {
+    L.cmd("run " + std::to_string(chunk) + " pre no post no");
+    const double ke = L.fv("eb", contact::budget::kinetic) + L.fv("eb", contact::budget::rotational);
+    const double t = L.time();
+    if ((t > t_min && ke < ke_rest_fraction * c_.run.settle_ke_fraction * c_.dem.potential_energy) ||
+        t > t_max_pack)
+      break;
+  }
+  Try t{mu_pack, 0, 0, L.time()};
+  L.cmd("write_restart " + file);
+  Gathered g = gather(L.lmp);
+  double buf[2] = {0, 0};
+  if (me_ == 0) {
+    buf[1] = 2 * mean_centre_height(g);  // uniform column: mean centre height = h/2
+    buf[0] = 1 - g.n * vp / (M_PI * r_i * r_i * buf[1]);
+  }
+  MPI_Bcast(buf, 2, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  t.phi = buf[0];
+  t.h = buf[1];
+  return t;
+}
+
+// One try; the best so far becomes OUT/packing.restart.
+Try PackingSearch::attempt(double mu) {
+  const double target = c_.dem.porosity;
+  Try t = pack_once(mu, tryfile_);
+  tries_.push_back(t);
+  if (me_ == 0)
+    std::cerr << COLLAPSE_PROGRAM ": packing with mu_pack " << mu << ": porosity " << t.phi << " (target "
+              << target << ")\n";
+  const double err = std::fabs(t.phi - target);
+  if (err < best_err_) {
+    best_err_ = err;
+    best_ = t;
+    if (me_ == 0) std::rename(tryfile_.c_str(), packfile_.c_str());
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  return t;
+}
+
+// The packing friction is the control: mu_pack = 0 gives the densest
+// column this pouring makes; friction during the settling loosens it.
+// From the too dense try `dense` at mu_pack = 0: a first guess from the
+// slope d(porosity)/d(mu_pack) ~ 0.3 measured near 0 on the demo and
+// stability columns, then secant steps, regula falsi (Illinois) once the
+// target is bracketed, until |porosity - target| <= kTolerance; mu_pack stays in
+// [0, mu_max]. Every try starts from the same insertion (same seeds), so
+// the result is reproducible.
+void PackingSearch::search_mu(const Try& dense) {
+  const double target = c_.dem.porosity;
+  const double mu_max = 0.5;
+  const int max_tries = 6;
+  Try lo = dense, hi{-1, 0, 0, 0};
+  double mu = std::min(mu_max, std::max(0.01, (target - dense.phi) / 0.3));
+  int side = 0;
+  double flo = lo.phi - target, fhi = 0;
+  while (static_cast<int>(tries_.size()) < max_tries && best_err_ > kTolerance) {
+    Try t = attempt(mu);
+    const double ft = t.phi - target;
+    if (hi.mu < 0 && ft > 0) {
+      hi = t;
+      fhi = ft;
+    } else if (hi.mu < 0) {
+      // not bracketed yet: secant through the last two dense tries
+      const Try& q = tries_[tries_.size() - 2];
+      const double slope = (t.phi - q.phi) / (t.mu - q.mu);
+      lo = t;
+      flo = ft;
+      if (t.mu >= mu_max) break;
+      mu = slope > 0.05 ? t.mu + (target - t.phi) / slope : 2 * t.mu;
+      mu = std::min(mu_max, std::max(mu, 1.1 * t.mu));
+      continue;
+    } else if (ft < 0) {
+      lo = t;
+      flo = ft;
+      if (side == -1) fhi *= 0.5;
+      side = -1;
+    } else {
+      hi = t;
+      fhi = ft;
+      if (side == 1) flo *= 0.5;
+      side = 1;
+    }
+    mu = (lo.mu * fhi - hi.mu * flo) / (fhi - flo);
+    const double w = hi.mu - lo.mu;
+    mu = std::min(std::max(mu, lo.mu + 0.05 * w), hi.mu - 0.05 * w);
+  }
+}
+
+// The search, or one packing when the command line fixes the friction
+// (-var mu_pack MU). Returns the best try.
+Try PackingSearch::run() {
+  if (me_ == 0) std::cerr << COLLAPSE_PROGRAM ": packing " << c_.dem.n_particles << " spheres\n";
+  std::string mu_text;
+  if (user_var(s_.args, "mu_pack", &mu_text)) {
+    attempt(atof(mu_text.c_str()));
+  } else {
+    const Try a = attempt(0.0);
+    if (a.phi < c_.dem.porosity - kTolerance) search_mu(a);
+  }
+  if (me_ == 0) std::remove(tryfile_.c_str());
+  return best_;
+}
+
+// Rank 0: OUT/packing.key and OUT/packing.json.
+void PackingSearch::write_json(const std::string& key) const {
+  const double target = c_.dem.porosity, h_i = c_.geometry.h_i;
+  if (best_err_ > 0.01)
+    std::cerr << "warning: packing porosity " << best_.phi << " is not within 0.01 of the target " << target
+              << "\n";
+  std::ofstream(s_.out_dir + "/packing.key") << key;
+  std::ofstream js(s_.out_dir + "/packing.json");
+  js << "{\"particles\": " << n_packed_ << ", \"porosity\": " << fmt(best_.phi)
+     << ", \"height\": " << fmt(best_.h) << ", \"h_i\": " << fmt(h_i) << ", \"target_porosity\": " << fmt(target)
+     << ", \"mu_pack\": " << fmt(best_.mu) << ", \"settle_time\": " << fmt(best_.t)
+     << ", \"seed\": " << c_.dem.seed << ", \"tries\": [";
+  for (size_t i = 0; i < tries_.size(); ++i)
+    js << (i ? ", " : "") << "{\"mu_pack\": " << fmt(tries_[i].mu) << ", \"porosity\": " << fmt(tries_[i].phi)
+       << "}";
+  js << "]}\n";
+  std::cerr << COLLAPSE_PROGRAM ": packing done: " << n_packed_ << " spheres, porosity " << best_.phi
+            << " (target " << target << ", mu_pack " << best_.mu << "), height " << best_.h << " m (h_i " << h_i
+            << " m)\n";
+}
+
+// Rank 0: porosity and height from OUT/packing.json.
+Packing read_packing_json(const std::string& out_dir) {
+  std::string js = read_text(out_dir + "/packing.json");
+  auto num = [&](const char* k) {
+    size_t pos = js.find(std::string("\"") + k + "\": ");
+    return pos == std::string::npos ? 0.0 : atof(js.c_str() + pos + strlen(k) + 4);
+  };
+  Packing pk;
+  pk.porosity = num("porosity");
+  pk.height = num("height");
+  return pk;
+}
+
+}  // namespace
+
+Packing obtain_packing(const PackingSetup& s, bool resume) {
+  const int me = rank();
+  const std::string key = packing_key(s);
+  int reuse = 0;
+  if (me == 0) reuse = file_exists(s.out_dir + "/packing.restart") && read_text(s.out_dir + "/packing.key") == key;
+  MPI_Bcast(&reuse, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  // -var packfile FILE: a packing made elsewhere (for instance by the other
+  // engine, converted through a data file): no packing here; its porosity
+  // and height are read from OUT/packing.json if there is one.
+  const bool packing_given = user_var(s.args, "packfile");
+  if (packing_given || resume) reuse = 1;
+
+  Packing pk;
+  if (!reuse) {
+    PackingSearch search(s);
+    const Try best = search.run();
+    pk.porosity = best.phi;
+    pk.height = best.h;
+    if (me == 0) search.write_json(key);
+  } else if (me == 0) {
+    if (!resume && !packing_given)
+      std::cerr << COLLAPSE_PROGRAM ": reusing " << s.out_dir << "/packing.restart\n";
+    pk = read_packing_json(s.out_dir);
+  }
+  MPI_Bcast(&pk.porosity, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  MPI_Bcast(&pk.height, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  return pk;
+}
+
+}  // namespace dem
+}  // namespace collapse
