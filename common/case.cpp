@@ -622,6 +622,26 @@ Case resolve(Flat f, const std::string& top_file) {
   d.ks = num(f, "dem.ks");
   d.kn_wall = num(f, "dem.kn_wall");
   d.ks_wall = num(f, "dem.ks_wall");
+  d.stiffness_convention = std::get<std::string>(f.at("dem.stiffness_convention").value) == "pfc_ball"
+                               ? StiffnessConvention::pfc_ball
+                               : StiffnessConvention::contact;
+  d.youngs_modulus = num(f, "dem.youngs_modulus");
+  d.wall_youngs_modulus = has(f, "dem.wall_youngs_modulus") ? num(f, "dem.wall_youngs_modulus") : d.youngs_modulus;
+  f["dem.wall_youngs_modulus"] = Entry{d.wall_youngs_modulus, "(derived)", 0};
+  // The contact springs: PFC3D's linear model puts a ball's stiffness and
+  // the other body's in series at each contact (two equal balls: k/2).
+  if (d.stiffness_convention == StiffnessConvention::pfc_ball) {
+    const auto series = [](double a, double b) { return a * b / (a + b); };
+    d.kn_contact = series(d.kn, d.kn);
+    d.ks_contact = series(d.ks, d.ks);
+    d.kn_wall_contact = series(d.kn, d.kn_wall);
+    d.ks_wall_contact = series(d.ks, d.ks_wall);
+  } else {
+    d.kn_contact = d.kn;
+    d.ks_contact = d.ks;
+    d.kn_wall_contact = d.kn_wall;
+    d.ks_wall_contact = d.ks_wall;
+  }
   d.rotational_resistance = num(f, "dem.rotational_resistance");
   d.porosity = num(f, "dem.porosity");
   d.dt_fraction = num(f, "dem.dt_fraction");
@@ -635,10 +655,10 @@ Case resolve(Flat f, const std::string& top_file) {
   c.wall.friction_angle = num(f, "wall.friction_angle");
   c.wall.mu = std::tan(deg2rad(c.wall.friction_angle));
   d.mu_wall = c.wall.mu;
-  d.gamma_n = formulas::damping_coefficient(0.5 * d.mass, d.kn, d.restitution);
-  d.gamma_n_wall = formulas::damping_coefficient(d.mass, d.kn_wall, d.wall_restitution);
-  d.contact_time = formulas::contact_time(0.5 * d.mass, d.kn, d.gamma_n);
-  d.contact_time_wall = formulas::contact_time(d.mass, d.kn_wall, d.gamma_n_wall);
+  d.gamma_n = formulas::damping_coefficient(0.5 * d.mass, d.kn_contact, d.restitution);
+  d.gamma_n_wall = formulas::damping_coefficient(d.mass, d.kn_wall_contact, d.wall_restitution);
+  d.contact_time = formulas::contact_time(0.5 * d.mass, d.kn_contact, d.gamma_n);
+  d.contact_time_wall = formulas::contact_time(d.mass, d.kn_wall_contact, d.gamma_n_wall);
   const double tc = std::min(d.contact_time, d.contact_time_wall);
   d.dt_stable = 0.1 * tc;
   d.dt_given = has(f, "dem.dt");
@@ -647,8 +667,8 @@ Case resolve(Flat f, const std::string& top_file) {
     if (d.dt > d.dt_stable)
       throw err_at("dem.dt", "dem.dt = " + format_number(d.dt) + " is above the stable limit: allowed (0, " +
                                  format_number(d.dt_stable) + "] (s) = 0.1 t_c, with the shortest contact duration t_c = " +
-                                 format_number(tc) + " s (kn = " + format_number(d.kn) + ", kn_wall = " +
-                                 format_number(d.kn_wall) + " N/m, grain mass " + format_number(d.mass) + " kg)");
+                                 format_number(tc) + " s (contact kn = " + format_number(d.kn_contact) + ", kn_wall = " +
+                                 format_number(d.kn_wall_contact) + " N/m, grain mass " + format_number(d.mass) + " kg)");
   } else {
     d.dt = d.dt_fraction * tc;
   }
@@ -816,6 +836,10 @@ std::vector<std::pair<std::string, Value>> resolved_keys(const Case& c) {
       {"dem.ks", d.ks},
       {"dem.kn_wall", d.kn_wall},
       {"dem.ks_wall", d.ks_wall},
+      {"dem.stiffness_convention",
+       std::string(d.stiffness_convention == StiffnessConvention::pfc_ball ? "pfc_ball" : "contact")},
+      {"dem.youngs_modulus", d.youngs_modulus},
+      {"dem.wall_youngs_modulus", d.wall_youngs_modulus},
       {"dem.rotational_resistance", d.rotational_resistance},
       {"dem.rotational_resistance_dt_ref",
        d.rotational_resistance_reference == RotationalResistanceReference::given ? Value(d.rotational_resistance_dt_ref)
@@ -874,6 +898,10 @@ std::string Case::resolved_json(int indent) const {
                {"inertia", dem.inertia},
                {"mu", dem.mu},
                {"mu_wall", dem.mu_wall},
+               {"kn_contact", dem.kn_contact},
+               {"ks_contact", dem.ks_contact},
+               {"kn_wall_contact", dem.kn_wall_contact},
+               {"ks_wall_contact", dem.ks_wall_contact},
                {"gamma_n", dem.gamma_n},
                {"gamma_n_wall", dem.gamma_n_wall},
                {"contact_time", dem.contact_time},

@@ -65,11 +65,17 @@ struct RunControl {
   int checkpoint_every = 10;
 };
 
+// What dem.kn, ks, kn_wall, ks_wall mean: contact springs (contact) or
+// PFC3D ball and wall stiffnesses combined in series at a contact (pfc_ball).
+enum class StiffnessConvention { contact, pfc_ball };
+
 struct DemParams {
   double d_p = 0, density = 2650, density_scale = 1, poisson = 0.3;
   double friction_angle = 24;  // deg (the walls' angle is wall.friction_angle)
   double restitution = 0.75, wall_restitution = 0.75;
   double kn = 0, ks = 0, kn_wall = 0, ks_wall = 0;
+  StiffnessConvention stiffness_convention = StiffnessConvention::contact;
+  double youngs_modulus = 9.45e10, wall_youngs_modulus = 9.45e10;  // Pa (Hertz-Mindlin calibration only)
   double rotational_resistance = 0.95, porosity = 0.42;
   RotationalResistanceReference rotational_resistance_reference = RotationalResistanceReference::pfc_auto;
   double dt_fraction = 0.02;
@@ -82,6 +88,9 @@ struct DemParams {
   double mass = 0;           // density * density_scale * pi d^3 / 6
   double inertia = 0;        // 2/5 m r^2
   double mu = 0, mu_wall = 0;  // tan(friction angles)
+  // the stiffnesses of the contact springs both engines run (N/m): the given
+  // values (contact), or ball and wall stiffnesses in series (pfc_ball)
+  double kn_contact = 0, ks_contact = 0, kn_wall_contact = 0, ks_wall_contact = 0;
   double gamma_n = 0;        // normal damping coefficient (N s/m), pair, m_eff = m/2
   double gamma_n_wall = 0;   // same against a wall, m_eff = m
   double contact_time = 0;   // t_c particle-particle

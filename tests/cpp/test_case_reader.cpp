@@ -148,3 +148,35 @@ TEST(CaseReader, RotationalResistanceReferenceStep) {
   EXPECT_THROW(with("true"), CaseError);
   fs::remove_all(dir);
 }
+
+// dem.stiffness_convention: contact (the values are the springs) or
+// pfc_ball (PFC3D ball and wall stiffnesses in series at a contact); the
+// contact time, damping and step follow the springs; round-trips.
+TEST(CaseReader, StiffnessConvention) {
+  const fs::path dir = fs::temp_directory_path() / "collapse_stiffness_convention_test";
+  fs::create_directories(dir);
+  auto with = [&](const std::string& value) {
+    fs::path p = dir / "case.toml";
+    std::ofstream(p) << "include = \"" << (kSource / "cases/paper/a1.0.toml").string() << "\"\n[dem]\n"
+                     << (value.empty() ? "" : "stiffness_convention = " + value + "\n");
+    return load_case(p.string());
+  };
+  auto c = with("");
+  EXPECT_EQ(c.dem.stiffness_convention, collapse::StiffnessConvention::contact);
+  EXPECT_DOUBLE_EQ(c.dem.kn_contact, 17000.0);
+  EXPECT_DOUBLE_EQ(c.dem.ks_wall_contact, 12500.0);
+  auto b = with("\"pfc_ball\"");
+  EXPECT_EQ(b.dem.stiffness_convention, collapse::StiffnessConvention::pfc_ball);
+  EXPECT_DOUBLE_EQ(b.dem.kn_contact, 8500.0);
+  EXPECT_DOUBLE_EQ(b.dem.ks_contact, 7000.0);
+  EXPECT_DOUBLE_EQ(b.dem.kn_wall_contact, 17000.0 * 15000.0 / 32000.0);
+  EXPECT_DOUBLE_EQ(b.dem.ks_wall_contact, 14000.0 * 12500.0 / 26500.0);
+  // half the spring, sqrt(2) the contact time; the given values unchanged
+  EXPECT_NEAR(b.dem.contact_time / c.dem.contact_time, std::sqrt(2.0), 1e-12);
+  EXPECT_DOUBLE_EQ(b.dem.kn, 17000.0);
+  EXPECT_DOUBLE_EQ(b.dem.pfc_auto_dt, c.dem.pfc_auto_dt);
+  auto d = collapse::load_case_text(b.resolved_toml(), "stored");
+  EXPECT_EQ(d.dem.stiffness_convention, collapse::StiffnessConvention::pfc_ball);
+  EXPECT_DOUBLE_EQ(d.dem.kn_contact, 8500.0);
+  EXPECT_DOUBLE_EQ(c.dem.wall_youngs_modulus, c.dem.youngs_modulus);
+}

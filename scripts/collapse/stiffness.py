@@ -1,0 +1,420 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The hybrid contact stiffness (Kermani et al. 2015): the linear kn, ks,
+kn_wall, ks_wall of a column measured from a Hertz-Mindlin run of it.
+
+The case's column (the project's packing) is run at rest under gravity with
+stock LIGGGHTS Hertz-Mindlin contacts (``model hertz tangential history``,
+pair and walls) and the grains' elastic constants (case keys
+``dem.youngs_modulus``, ``dem.poisson``, ``dem.wall_youngs_modulus``), until
+the kinetic energy has died away. Then every contact's secant stiffness is
+measured from the engine's own forces and displacements:
+
+- normal: k_n = F_n / delta_n (the overlap);
+- tangential: k_t = |F_t| / |xi|, xi the tangential spring's displacement
+  (the contact history).
+
+Particle-particle contacts come from ``compute pair/gran/local``; the
+cylinder and the base are separate primitive walls whose per-particle force
+(``store_force``) and tangential history are read per particle, the overlap
+from the geometry (a sphere touches each primitive at most once).
+
+Aggregation (what the linear model gets): the force-weighted mean
+``sum F_i k_i / sum F_i`` (F_n for k_n, |F_t| for k_t), so that the
+contacts that carry the column's weight set the stiffness; beside it the
+plain mean, the ratio of sums ``sum F / sum delta`` and the percentiles.
+
+Two conventions (``dem.stiffness_convention``):
+
+- ``contact``: the values above, the stiffness of the contact spring;
+- ``pfc_ball``: PFC3D's ball and wall stiffnesses, which a contact puts in
+  series: ball k_ball = 2 k_pp (two equal balls), wall
+  ``k_wall = 1 / (1/k_pw - 1/k_ball)`` (undefined, None, when the measured
+  wall contact is at least as stiff as a ball alone).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+
+from collapse.case import ROOT, build_dir, load_case
+
+PERCENTILES = (5, 25, 50, 75, 95)
+
+
+# ---------------------------------------------------------------- Hertz-Mindlin theory
+def effective_modulus(E1, nu1, E2, nu2):
+    """Hertz's E* = 1 / ((1 - nu1^2)/E1 + (1 - nu2^2)/E2)."""
+    return 1.0 / ((1 - nu1 ** 2) / E1 + (1 - nu2 ** 2) / E2)
+
+
+def effective_shear_modulus(E1, nu1, E2, nu2):
+    """Mindlin's G* = 1 / ((2 - nu1)/G1 + (2 - nu2)/G2), G = E / (2 (1 + nu))."""
+    G1, G2 = E1 / (2 * (1 + nu1)), E2 / (2 * (1 + nu2))
+    return 1.0 / ((2 - nu1) / G1 + (2 - nu2) / G2)
+
+
+def hertz_overlap(F, E_star, R_star):
+    """The overlap of a Hertz contact under the normal force F: F = 4/3 E* sqrt(R*) delta^(3/2)."""
+    return (3.0 * F / (4.0 * E_star * math.sqrt(R_star))) ** (2.0 / 3.0)
+
+
+def hertz_secant(F, E_star, R_star):
+    """Secant normal stiffness F/delta of a Hertz contact under F (the tangent one is 3/2 of it)."""
+    return F / hertz_overlap(F, E_star, R_star)
+
+
+def mindlin_stiffness(F, E_star, G_star, R_star):
+    """Tangential stiffness 8 G* a (a = sqrt(R* delta) the contact radius) at the normal force F."""
+    return 8.0 * G_star * math.sqrt(R_star * hertz_overlap(F, E_star, R_star))
+
+
+def materials(case):
+    """E*, G*, R*, m_eff of the particle-particle ('pp') and particle-wall ('pw') contacts."""
+    d = case["dem"]
+    E, nu, Ew = d["youngs_modulus"], d["poisson"], d["wall_youngs_modulus"]
+    R, m = case["derived"]["dem"]["radius"], case["derived"]["dem"]["mass"]
+    return {"pp": dict(E_star=effective_modulus(E, nu, E, nu), G_star=effective_shear_modulus(E, nu, E, nu),
+                       R_star=R / 2, m_eff=m / 2),
+            "pw": dict(E_star=effective_modulus(E, nu, Ew, nu), G_star=effective_shear_modulus(E, nu, Ew, nu),
+                       R_star=R, m_eff=m)}
+
+
+def hertz_step(case, dt_fraction):
+    """The Hertz run's step: dt_fraction of the shortest contact duration pi sqrt(m_eff/k), k the
+    tangent normal stiffness 3/2 F/delta at a force ten times the column's base pressure on one
+    grain's cross-section d_p^2 (far in the tail of the contact forces), for pair and wall contacts."""
+    d = case["derived"]["dem"]
+    p_base = (1 - case["dem"]["porosity"]) * case["dem"]["density"] * case["dem"]["density_scale"] * \
+        case["gravity"] * case["geometry"]["h_i"]
+    F_ref = max(10 * p_base * case["dem"]["d_p"] ** 2, d["mass"] * case["gravity"])
+    tc = min(math.pi * math.sqrt(c["m_eff"] / (1.5 * hertz_secant(F_ref, c["E_star"], c["R_star"])))
+             for c in materials(case).values())
+    return dt_fraction * tc
+
+
+# ---------------------------------------------------------------- LIGGGHTS scripts
+HEADER = """atom_style sphere
+atom_modify map array
+boundary m m m
+newton off
+communicate single vel yes
+units si
+"""
+
+# per-contact columns of compute pair/gran/local: pos (6) id (3) force (3)
+# force_normal (3) force_tangential (3) history (3: the tangential spring) delta (1)
+PP_COLUMNS = 22
+
+
+def restart_to_data(driver, restart, data, workdir):
+    """A packing restart file -> a data file with one more atom type (the walls' material)."""
+    script = Path(workdir) / "to_data.in"
+    script.write_text(HEADER + f"""read_restart {restart}
+pair_style gran model lsd kn 1 kt 1 e 0.5 mu 0
+pair_coeff * *
+write_data {data}.tmp
+""")
+    _run([driver, "-in", str(script), "-echo", "none", "-log", str(Path(workdir) / "to_data.log")], workdir)
+    text = Path(f"{data}.tmp").read_text()
+    text = re.sub(r"^(\s*)(\d+) atom types", lambda m: f"{m.group(1)}{int(m.group(2)) + 1} atom types", text,
+                  count=1, flags=re.M)
+    Path(data).write_text(text)
+    os.remove(f"{data}.tmp")
+
+
+def data_types(data):
+    m = re.search(r"^\s*(\d+) atom types", Path(data).read_text(), flags=re.M)
+    return int(m.group(1))
+
+
+def hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, workdir):
+    """The Hertz-Mindlin relaxation at rest, then the per-contact dumps (pp.txt, atoms.txt)."""
+    d, dv = case["dem"], case["derived"]["dem"]
+    ntypes = data_types(data)
+    wall = ntypes  # the last type: the walls' material
+    E = " ".join(str(d["youngs_modulus"] if t < wall else d["wall_youngs_modulus"]) for t in range(1, ntypes + 1))
+    nu = " ".join(str(d["poisson"]) for _ in range(ntypes))
+
+    def pairs(grain, walls):
+        return " ".join(str(walls if (i == wall or j == wall) else grain)
+                        for i in range(1, ntypes + 1) for j in range(1, ntypes + 1))
+
+    E_pi = dv["potential_energy"]
+    rr = d["rotational_resistance"]
+    rotres = "" if rr == 1 else (f"fix rr all rotational/resistance {rr} dt_ref {dv['rotational_resistance_dt_ref']}"
+                                 if d["rotational_resistance_dt_ref"] != "step" else
+                                 f"fix rr all rotational/resistance {rr}")
+    cols = " ".join(f"c_cpp[{i}]" for i in range(1, PP_COLUMNS + 1))
+    acols = ("id x y z radius f_force_cyl[1] f_force_cyl[2] f_force_cyl[3] f_history_cyl[1] f_history_cyl[2] "
+             "f_history_cyl[3] f_force_base[1] f_force_base[2] f_force_base[3] f_history_base[1] "
+             "f_history_base[2] f_history_base[3]")
+    n_min, n_max = max(1, int(math.ceil(t_min / dt / chunk))), max(1, int(math.ceil(t_max / dt / chunk)))
+
+    def relax(tag, quiet, nmax):
+        # run in chunks until the kinetic energy is below the threshold (after n_min chunks)
+        return f"""variable n{tag} loop {nmax}
+label relax{tag}
+run {chunk}
+if "${{n{tag}}} >= {n_min} && ${{{quiet}}}" then "jump SELF done{tag}"
+next n{tag}
+jump SELF relax{tag}
+label done{tag}
+variable st{tag} equal step
+print "RELAXED {tag} steps ${{st{tag}}} ekin ${{ekin}}"
+"""
+    friction = f"fix m4 all property/global coefficientFriction peratomtypepair {ntypes} "
+    return HEADER + f"""hard_particles yes
+read_data {data}
+neighbor {0.1 * d['d_p']} bin
+neigh_modify delay 0
+fix m1 all property/global youngsModulus peratomtype {E}
+fix m2 all property/global poissonsRatio peratomtype {nu}
+fix m3 all property/global coefficientRestitution peratomtypepair {ntypes} {pairs(d['restitution'], d['wall_restitution'])}
+{friction}{pairs(0.0, 0.0)}
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep {dt}
+fix cyl all wall/gran model hertz tangential history primitive type {wall} zcylinder {case['geometry']['r_i']} 0. 0. store_force yes
+fix base all wall/gran model hertz tangential history primitive type {wall} zplane 0.0 store_force yes
+fix grav all gravity {case['gravity']} vector 0 0 -1
+fix integr all nve/sphere
+{rotres}
+compute cpp all pair/gran/local pos id force force_normal force_tangential history delta
+compute rke all erotate/sphere
+variable ekin equal ke+c_rke
+variable quiet equal v_ekin<{ke_fraction * E_pi}
+variable quiet1 equal v_ekin<{100 * ke_fraction * E_pi}
+thermo_style custom step atoms ke c_rke
+thermo_modify lost error norm no
+thermo {chunk}
+# 1: frictionless, as the project's packing: the overlaps re-equilibrate
+# under the weight without locking in the linear packing's overlaps (a
+# frictionless column keeps rattling: a looser test, a quarter of the time)
+{relax("frictionless", "quiet1", max(n_min, n_max // 4))}
+# 2: the case's friction (pair, walls); the tangential springs load from here
+{friction}{pairs(dv['mu'], dv['mu_wall'])}
+{relax("frictional", "quiet", n_max)}
+dump dpp all local 1 {workdir}/pp.txt {cols}
+dump_modify dpp format "{' '.join(['%.17g'] * PP_COLUMNS)}"
+dump dat all custom 1 {workdir}/atoms.txt {acols}
+dump_modify dat format "%d {' '.join(['%.17g'] * 16)}"
+run 0
+"""
+
+
+def _run(cmd, cwd):
+    p = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
+    if p.returncode != 0:
+        raise RuntimeError(" ".join(map(str, cmd)) + f" failed (status {p.returncode}):\n" +
+                           p.stdout[-3000:] + p.stderr[-3000:])
+    return p
+
+
+def _last_frame(path, ncols):
+    """The last frame of a LIGGGHTS text dump, as an (n, ncols) array."""
+    lines = Path(path).read_text().splitlines()
+    start = max(i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES") or l.startswith("ITEM: ATOMS"))
+    rows = [l.split() for l in lines[start + 1:] if l.strip()]
+    return np.array(rows, dtype=float).reshape(-1, ncols)
+
+
+# ---------------------------------------------------------------- the measurement
+def contacts(pp, atoms, r_i):
+    """Per-contact normal force, overlap, tangential force, tangential displacement and height.
+
+    pp: rows of compute pair/gran/local (PP_COLUMNS); atoms: rows of the atom dump."""
+    out = {}
+    fn = np.linalg.norm(pp[:, 12:15], axis=1)
+    ft = np.linalg.norm(pp[:, 15:18], axis=1)
+    xi = np.linalg.norm(pp[:, 18:21], axis=1)
+    delta = pp[:, 21]
+    z = 0.5 * (pp[:, 2] + pp[:, 5])
+    ok = (delta > 0) & (fn > 0)
+    out["pp"] = dict(Fn=fn[ok], delta=delta[ok], Ft=ft[ok], xi=xi[ok], z=z[ok])
+    x, y, zz, R = atoms[:, 1], atoms[:, 2], atoms[:, 3], atoms[:, 4]
+    rho = np.hypot(x, y)
+    walls = []
+    # the base z = 0 (normal +z) and the cylinder r_i (normal towards the axis)
+    nb = np.zeros((len(x), 3))
+    nb[:, 2] = 1.0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        nc = -np.stack([x / rho, y / rho, np.zeros_like(x)], axis=1)
+    for F, H, n, overlap in ((atoms[:, 5:8], atoms[:, 8:11], nc, R - (r_i - rho)),
+                             (atoms[:, 11:14], atoms[:, 14:17], nb, R - zz)):
+        Fn_vec = np.sum(F * n, axis=1)
+        Ft = np.linalg.norm(F - Fn_vec[:, None] * n, axis=1)
+        touch = (overlap > 0) & (Fn_vec > 0)
+        walls.append(dict(Fn=Fn_vec[touch], delta=overlap[touch], Ft=Ft[touch],
+                          xi=np.linalg.norm(H, axis=1)[touch], z=zz[touch]))
+    out["pw"] = {k: np.concatenate([w[k] for w in walls]) for k in walls[0]}
+    out["pw_counts"] = {"cylinder": int(len(walls[0]["Fn"])), "base": int(len(walls[1]["Fn"]))}
+    return out
+
+
+def aggregate(k, w):
+    """Force-weighted mean (the linear stiffness), plain mean, percentiles of the per-contact k."""
+    if len(k) == 0:
+        return None
+    return {"force_weighted_mean": float(np.sum(w * k) / np.sum(w)),
+            "mean": float(np.mean(k)),
+            "percentiles": {str(p): float(v) for p, v in zip(PERCENTILES, np.percentile(k, PERCENTILES))},
+            "contacts": int(len(k))}
+
+
+def secant_stiffnesses(c, min_xi_fraction=1e-6):
+    """The four secant stiffnesses of a set of contacts (contacts()). A tangential displacement below
+    min_xi_fraction of the overlap (a spring that has not been loaded) gives no k_t."""
+    res = {}
+    for kind, key_n, key_t in (("pp", "kn", "ks"), ("pw", "kn_wall", "ks_wall")):
+        s = c[kind]
+        kn = s["Fn"] / s["delta"]
+        a = aggregate(kn, s["Fn"])
+        if a is not None:
+            a["ratio_of_sums"] = float(np.sum(s["Fn"]) / np.sum(s["delta"]))
+            a["tangent_force_weighted_mean"] = 1.5 * a["force_weighted_mean"]
+        res[key_n] = a
+        t = (s["xi"] > min_xi_fraction * s["delta"]) & (s["Ft"] > 0)
+        kt = s["Ft"][t] / s["xi"][t]
+        a = aggregate(kt, s["Ft"][t])
+        if a is not None:
+            a["ratio_of_sums"] = float(np.sum(s["Ft"][t]) / np.sum(s["xi"][t]))
+        res[key_t] = a
+    return res
+
+
+def pfc_ball(contact):
+    """The same stiffnesses as PFC3D ball and wall properties (series at a contact)."""
+    def fw(key):
+        return contact[key]["force_weighted_mean"] if contact.get(key) else None
+
+    out = {}
+    for kb, kw in (("kn", "kn_wall"), ("ks", "ks_wall")):
+        ball = 2 * fw(kb) if fw(kb) else None
+        out[kb] = ball
+        kc = fw(kw)
+        out[kw] = (1.0 / (1.0 / kc - 1.0 / ball)) if (ball and kc and kc < ball) else None
+    return out
+
+
+def height_profile(c, nbins):
+    """Force-weighted mean particle-particle k_n in nbins horizontal slices (bottom first)."""
+    s = c["pp"]
+    if len(s["z"]) == 0:
+        return []
+    edges = np.linspace(0, np.max(s["z"]) * (1 + 1e-12), nbins + 1)
+    rows = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        m = (s["z"] >= lo) & (s["z"] < hi)
+        if np.any(m):
+            k = s["Fn"][m] / s["delta"][m]
+            rows.append({"z_lo": float(lo), "z_hi": float(hi), "contacts": int(np.sum(m)),
+                         "kn_force_weighted_mean": float(np.sum(s["Fn"][m] * k) / np.sum(s["Fn"][m]))})
+    return rows
+
+
+def pack(case_path, case, out_dir, driver):
+    """The project's packing of the case's column (liggghts-collapse -case, the collapse cut to a few
+    steps): returns the packing restart file."""
+    pack_dir = Path(out_dir) / "packing"
+    pack_dir.mkdir(parents=True, exist_ok=True)
+    dt = case["derived"]["dem"]["dt"]
+    tmp = pack_dir / "pack_only.toml"
+    tmp.write_text(f'include = "{Path(case_path).resolve()}"\nname = "{case["name"]}"\n\n'
+                   f'[run]\nend = "time"\nt_max = {20 * dt!r}\noutput_interval = {20 * dt!r}\n'
+                   'checkpoint_every = 0\n')
+    _run([driver, "-case", str(tmp), "-out", str(pack_dir), "-overwrite", "-echo", "none"], str(pack_dir))
+    return pack_dir / "packing.restart"
+
+
+def calibrate(case_path, out_dir, packing=None, driver=None, dt_fraction=0.04, t_min=None, t_max=None,
+              ke_fraction=1e-9, nbins=5, log=print):
+    """The whole measurement; returns the result dictionary (also written to out_dir/stiffness.json)."""
+    t0 = time.time()
+    case = load_case(case_path)
+    driver = str(driver or build_dir() / "bin" / "liggghts-collapse")
+    out = Path(out_dir).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    timing = {}
+    if packing is None:
+        log(f"packing {case_path} ({case['derived']['dem']['n_particles']} spheres) ...")
+        packing = pack(case_path, case, out, driver)
+        timing["packing_s"] = time.time() - t0
+    packing = Path(packing).resolve()
+    if packing.suffix == ".data":
+        data = out / "hertz_packing.data"
+        text = packing.read_text()
+        if re.search(r"^\s*(\d+) atom types", text, flags=re.M).group(1) == "1":
+            text = re.sub(r"^(\s*)1 atom types", r"\g<1>2 atom types", text, count=1, flags=re.M)
+        data.write_text(text)
+    else:
+        data = out / "hertz_packing.data"
+        restart_to_data(driver, packing, data, out)
+    dt = hertz_step(case, dt_fraction)
+    # long enough for elastic waves to cross the column many times: the
+    # kinetic energy test decides when the column is at rest
+    h = case["geometry"]["h_i"]
+    t_min = t_min if t_min is not None else 200 * dt
+    t_max = t_max if t_max is not None else max(0.02, 50 * t_min)
+    chunk = 500
+    (out / "hertz.in").write_text(hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, out))
+    log(f"Hertz-Mindlin relaxation (dt = {dt:.4g} s) ...")
+    t1 = time.time()
+    p = _run([driver, "-in", str(out / "hertz.in"), "-echo", "none", "-log", str(out / "hertz.log")], str(out))
+    timing["hertz_s"] = time.time() - t1
+    phases = {m.group(1): int(m.group(2)) for m in re.finditer(r"RELAXED (\w+) steps (\d+) ekin (\S+)", p.stdout)}
+    m = list(re.finditer(r"RELAXED (\w+) steps (\d+) ekin (\S+)", p.stdout))
+    steps, ekin = (int(m[-1].group(2)), float(m[-1].group(3))) if len(m) == 2 else (None, None)
+    c = contacts(_last_frame(out / "pp.txt", PP_COLUMNS), _last_frame(out / "atoms.txt", 17),
+                 case["geometry"]["r_i"])
+    contact = secant_stiffnesses(c)
+    mat = materials(case)
+    result = {
+        "case": str(case_path),
+        "packing": str(packing),
+        "n_particles": int(case["derived"]["dem"]["n_particles"]),
+        "material": {"youngs_modulus": case["dem"]["youngs_modulus"], "poisson": case["dem"]["poisson"],
+                     "wall_youngs_modulus": case["dem"]["wall_youngs_modulus"],
+                     "E_star_pp": mat["pp"]["E_star"], "E_star_pw": mat["pw"]["E_star"]},
+        "hertz_run": {"dt": dt, "steps": steps, "steps_frictionless": phases.get("frictionless"), "time": steps * dt if steps else None,
+                      "kinetic_energy": ekin, "kinetic_energy_over_E_pi":
+                      ekin / case["derived"]["dem"]["potential_energy"] if ekin is not None else None,
+                      "at_rest": bool(ekin is not None and ekin < ke_fraction *
+                                      case["derived"]["dem"]["potential_energy"])},
+        "aggregation": "force_weighted_mean = sum F_i k_i / sum F_i over the contacts (F_n for normal, |F_t| "
+                       "for tangential stiffness); k_i = F_n/delta_n, |F_t|/|xi| (secant)",
+        "wall_contacts": c["pw_counts"],
+        "contact": contact,
+        "pfc_ball": pfc_ball(contact),
+        "table": {"contact": {k: (contact[k]["force_weighted_mean"] if contact[k] else None)
+                              for k in ("kn", "ks", "kn_wall", "ks_wall")}},
+        "case_values": {"stiffness_convention": case["dem"]["stiffness_convention"],
+                        **{k: case["dem"][k] for k in ("kn", "ks", "kn_wall", "ks_wall")}},
+        "height_profile_pp": height_profile(c, nbins),
+    }
+    result["table"]["pfc_ball"] = result["pfc_ball"]
+    timing["total_s"] = time.time() - t0
+    result["run_time"] = timing
+    (out / "stiffness.json").write_text(json.dumps(result, indent=2))
+    return result
+
+
+def table_text(result):
+    """The four stiffnesses in both conventions, against the case's values."""
+    t = result["table"]
+    cv = result["case_values"]
+
+    def f(v):
+        return "-" if v is None else f"{v:,.0f}".replace(",", " ")
+
+    lines = [f"{'':10s} {'contact':>10s} {'pfc_ball':>10s} {'case':>10s}   (N/m; case convention: "
+             f"{cv['stiffness_convention']})"]
+    for k in ("kn", "ks", "kn_wall", "ks_wall"):
+        lines.append(f"{k:10s} {f(t['contact'][k]):>10s} {f(t['pfc_ball'][k]):>10s} {f(cv[k]):>10s}")
+    return "\n".join(lines)
