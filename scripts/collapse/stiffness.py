@@ -86,16 +86,35 @@ def materials(case):
                        R_star=R, m_eff=m)}
 
 
-def hertz_step(case, dt_fraction):
-    """The Hertz run's step: dt_fraction of the shortest contact duration pi sqrt(m_eff/k), k the
-    tangent normal stiffness 3/2 F/delta at a force ten times the column's base pressure on one
-    grain's cross-section d_p^2 (far in the tail of the contact forces), for pair and wall contacts."""
+def reference_contacts(case):
+    """(m_eff, tangent normal stiffness 3/2 F/delta) of the pair and wall contacts at a force ten
+    times the column's base pressure on one grain's cross-section d_p^2 (far in the tail of the
+    contact forces)."""
     d = case["derived"]["dem"]
     p_base = (1 - case["dem"]["porosity"]) * case["dem"]["density"] * case["dem"]["density_scale"] * \
         case["gravity"] * case["geometry"]["h_i"]
     F_ref = max(10 * p_base * case["dem"]["d_p"] ** 2, d["mass"] * case["gravity"])
-    tc = min(math.pi * math.sqrt(c["m_eff"] / (1.5 * hertz_secant(F_ref, c["E_star"], c["R_star"])))
-             for c in materials(case).values())
+    return {k: (c["m_eff"], 1.5 * hertz_secant(F_ref, c["E_star"], c["R_star"])) for k, c in materials(case).items()}
+
+
+def column_frequency(case):
+    """The column's lowest elastic mode, omega = (pi/2) c/h_i, the wave speed c = d_p sqrt(k/m)
+    on the reference pair contacts (a chain of grains)."""
+    m, k = reference_contacts(case)["pp"]
+    return 0.5 * math.pi * case["dem"]["d_p"] / case["geometry"]["h_i"] * math.sqrt(k / (2 * m))
+
+
+def viscous_damping(case):
+    """A background damping coefficient (N s/m per grain), 2 m omega: critical for the column's
+    lowest mode (column_frequency), so that the column finds its rest state in a few periods
+    (stronger damping makes it creep to rest, slowly, at a kinetic energy that looks still)."""
+    return 2 * case["derived"]["dem"]["mass"] * column_frequency(case)
+
+
+def hertz_step(case, dt_fraction):
+    """The Hertz run's step: dt_fraction of the shortest contact duration pi sqrt(m_eff/k) of the
+    reference contacts (reference_contacts)."""
+    tc = min(math.pi * math.sqrt(m / k) for m, k in reference_contacts(case).values())
     return dt_fraction * tc
 
 
@@ -189,14 +208,22 @@ fix integr all nve/sphere
 compute cpp all pair/gran/local pos id force force_normal force_tangential history delta
 compute rke all erotate/sphere
 variable ekin equal ke+c_rke
-variable quiet equal v_ekin<{ke_fraction * E_pi}
-variable quiet1 equal v_ekin<{100 * ke_fraction * E_pi}
-thermo_style custom step atoms ke c_rke
+compute fbase all reduce sum f_force_base[3]
+compute fcyl all reduce sum f_force_cyl[3]
+variable weight equal mass(all)*{case['gravity']}
+# at rest: the kinetic energy below the threshold and the walls carrying the
+# weight (frictionless: the base alone) within 1e-3
+variable quiet1 equal (v_ekin<{100 * ke_fraction * E_pi})*(abs(c_fbase-v_weight)<1e-3*v_weight)
+variable quiet equal (v_ekin<{ke_fraction * E_pi})*(abs(c_fbase+c_fcyl-v_weight)<1e-3*v_weight)
+thermo_style custom step atoms ke c_rke c_fbase c_fcyl v_weight
 thermo_modify lost error norm no
 thermo {chunk}
-# 1: frictionless, as the project's packing: the overlaps re-equilibrate
-# under the weight without locking in the linear packing's overlaps (a
-# frictionless column keeps rattling: a looser test, a quarter of the time)
+# 1: frictionless, as the project's packing, with a background viscous
+# damping: the overlaps of the (linear) packing re-equilibrate under the
+# weight without locking in and without an elastic burst (a packing made
+# with softer springs has larger overlaps); the damping stays on in 2: it
+# changes no state at rest, only how fast the column gets there
+fix visc all viscous {viscous_damping(case)}
 {relax("frictionless", "quiet1", max(n_min, n_max // 4))}
 # 2: the case's friction (pair, walls); the tangential springs load from here
 {friction}{pairs(dv['mu'], dv['mu_wall'])}
@@ -360,7 +387,7 @@ def calibrate(case_path, out_dir, packing=None, driver=None, dt_fraction=0.04, t
     # long enough for elastic waves to cross the column many times: the
     # kinetic energy test decides when the column is at rest
     h = case["geometry"]["h_i"]
-    t_min = t_min if t_min is not None else 200 * dt
+    t_min = t_min if t_min is not None else 10 * 2 * math.pi / column_frequency(case)
     t_max = t_max if t_max is not None else max(0.02, 50 * t_min)
     chunk = 500
     (out / "hertz.in").write_text(hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, out))

@@ -6,10 +6,10 @@ theory and against the column's statics.
   sphere's weight m g, the base both, 2 m g. The measured secant stiffness
   F_n/delta_n must be Hertz's, F/delta(F) with delta = (3F/(4 E* sqrt R*))^(2/3)
   (sphere-sphere R* = R/2, sphere-plane R* = R), within 1 %.
-- A small column packed by the project (r_i/d_p = 4): the particle-particle
+- A small column packed by the project (r_i/d_p = 3): the particle-particle
   stiffness grows with the column's height (a Hertz contact stiffens as
   F^(1/3), and the contact forces grow with the weight above), between a
-  column of a = 0.5 and one of a = 2, and from the top to the bottom slice
+  column of a = 1 and one of a = 4, and from the top to the bottom slice
   of the tall column.
 """
 import json
@@ -92,22 +92,22 @@ Atoms
 
 def test_column_stiffness_grows_with_height(tmp_path):
     kn = {}
-    for a in (0.5, 2.0):
-        case = write_case(tmp_path / f"col{a}.toml", a, 4 * D)
+    for a in (1.0, 4.0):
+        case = write_case(tmp_path / f"col{a}.toml", a, 3 * D)
         out = tmp_path / f"out{a}"
         r = calibrate(str(case), str(out), driver=DRIVER, log=lambda s: None)
         assert r["hertz_run"]["at_rest"], r["hertz_run"]
         kn[a] = r["contact"]["kn"]["force_weighted_mean"]
         prof = r["height_profile_pp"]
         print(a, kn[a], [round(p["kn_force_weighted_mean"]) for p in prof])
-        if a == 2.0:
+        if a == 4.0:
             assert prof[0]["kn_force_weighted_mean"] > prof[-1]["kn_force_weighted_mean"]
-    assert kn[2.0] > kn[0.5]
+    assert kn[4.0] > kn[1.0]
     # the command-line tool on the packing just made: same numbers, JSON written
     p = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "calibrate_stiffness"),
-                        str(tmp_path / "col2.0.toml"), "--out", str(tmp_path / "cli"), "--packing",
-                        str(tmp_path / "out2.0" / "packing" / "packing.restart"), "--driver", DRIVER],
+                        str(tmp_path / "col4.0.toml"), "--out", str(tmp_path / "cli"), "--packing",
+                        str(tmp_path / "out4.0" / "packing" / "packing.restart"), "--driver", DRIVER],
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stdout + p.stderr
     j = json.loads((tmp_path / "cli" / "stiffness.json").read_text())
-    assert j["contact"]["kn"]["force_weighted_mean"] == pytest.approx(kn[2.0], rel=1e-9)
+    assert j["contact"]["kn"]["force_weighted_mean"] == pytest.approx(kn[4.0], rel=1e-9)
