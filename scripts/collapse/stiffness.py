@@ -104,11 +104,13 @@ def column_frequency(case):
     return 0.5 * math.pi * case["dem"]["d_p"] / case["geometry"]["h_i"] * math.sqrt(k / (2 * m))
 
 
-def viscous_damping(case):
-    """A background damping coefficient (N s/m per grain), 2 m omega: critical for the column's
-    lowest mode (column_frequency), so that the column finds its rest state in a few periods
-    (stronger damping makes it creep to rest, slowly, at a kinetic energy that looks still)."""
-    return 2 * case["derived"]["dem"]["mass"] * column_frequency(case)
+def viscous_damping(case, ratio=0.1):
+    """A background damping coefficient (N s/m per grain), 2 ratio m omega: the fraction ratio of
+    critical damping of the column's lowest mode (column_frequency), so that its vibration dies
+    in a few tens of periods. Stronger damping makes the column creep to rest, slowly, at a
+    kinetic energy that looks still, and holds back grains that fall back after the release of
+    a softer packing's overlaps (terminal speed g / (2 ratio omega))."""
+    return 2 * ratio * case["derived"]["dem"]["mass"] * column_frequency(case)
 
 
 def hertz_step(case, dt_fraction):
