@@ -634,15 +634,13 @@ Case resolve(Flat f, const std::string& top_file) {
   d.mu = std::tan(deg2rad(d.friction_angle));
   c.wall.friction_angle = num(f, "wall.friction_angle");
   c.wall.mu = std::tan(deg2rad(c.wall.friction_angle));
-  d.mu_wall = c.wall.mu;
   d.gamma_n = formulas::damping_coefficient(0.5 * d.mass, d.kn, d.restitution);
   d.gamma_n_wall = formulas::damping_coefficient(d.mass, d.kn_wall, d.wall_restitution);
   d.contact_time = formulas::contact_time(0.5 * d.mass, d.kn, d.gamma_n);
   d.contact_time_wall = formulas::contact_time(d.mass, d.kn_wall, d.gamma_n_wall);
   const double tc = std::min(d.contact_time, d.contact_time_wall);
   d.dt_stable = 0.1 * tc;
-  d.dt_given = has(f, "dem.dt");
-  if (d.dt_given) {
+  if (has(f, "dem.dt")) {
     d.dt = num(f, "dem.dt");
     if (d.dt > d.dt_stable)
       throw err_at("dem.dt", "dem.dt = " + format_number(d.dt) + " is above the stable limit: allowed (0, " +
@@ -869,11 +867,11 @@ std::string Case::resolved_json(int indent) const {
   nlohmann::ordered_json dv;
   dv["volume"] = volume;
   dv["wall"]["height"] = wall.height;
+  dv["wall"]["mu"] = wall.mu;
   dv["dem"] = {{"radius", dem.radius},
                {"mass", dem.mass},
                {"inertia", dem.inertia},
                {"mu", dem.mu},
-               {"mu_wall", dem.mu_wall},
                {"gamma_n", dem.gamma_n},
                {"gamma_n_wall", dem.gamma_n_wall},
                {"contact_time", dem.contact_time},

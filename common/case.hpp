@@ -73,7 +73,6 @@ struct DemParams {
   double rotational_resistance = 0.95, porosity = 0.42;
   RotationalResistanceReference rotational_resistance_reference = RotationalResistanceReference::pfc_auto;
   double dt_fraction = 0.02;
-  bool dt_given = false;
   long seed = 12345;
   bool tallies = true;
 
@@ -81,7 +80,7 @@ struct DemParams {
   double radius = 0;         // d_p / 2
   double mass = 0;           // density * density_scale * pi d^3 / 6
   double inertia = 0;        // 2/5 m r^2
-  double mu = 0, mu_wall = 0;  // tan(friction angles)
+  double mu = 0;             // tan(friction_angle) (the walls': wall.mu)
   double gamma_n = 0;        // normal damping coefficient (N s/m), pair, m_eff = m/2
   double gamma_n_wall = 0;   // same against a wall, m_eff = m
   double contact_time = 0;   // t_c particle-particle

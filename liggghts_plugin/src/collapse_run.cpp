@@ -116,7 +116,7 @@ Vars case_variables(const Case& c, const Layout& g, const std::string& out_dir, 
       {"e", fmt(p.restitution)},
       {"e_wall", fmt(p.wall_restitution)},
       {"mu", fmt(p.mu)},
-      {"mu_wall", fmt(p.mu_wall)},
+      {"mu_wall", fmt(c.wall.mu)},
       {"mu_pack", "0"},
       {"e_pack", fmt(std::min(p.restitution, 0.5))},
       // the packing's own step: 0.08 t_c (stable limit 0.1 t_c) unless the

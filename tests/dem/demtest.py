@@ -43,6 +43,44 @@ def contact_time(meff, kn, g):
     return math.pi / math.sqrt(kn / meff - (g / (2 * meff)) ** 2)
 
 
+def impact_of_damped_oscillator(zeta, dtau=2e-4):
+    """The normal impact as the damped oscillator x'' + 2 zeta x' + x = 0 in
+    the time tau = omega_0 t (omega_0 = sqrt(kn/m_eff)), x the overlap,
+    x(0) = 0, x'(0) = 1, integrated step by step (classical Runge-Kutta),
+    without the closed-form solution. Returns the contact duration in tau
+    (x back to 0) and the restitution -x'(end)/x'(0)."""
+    def f(x, v):
+        return v, -2.0 * zeta * v - x
+    x, v, tau = 0.0, 1.0, 0.0
+    while True:
+        k1x, k1v = f(x, v)
+        k2x, k2v = f(x + 0.5 * dtau * k1x, v + 0.5 * dtau * k1v)
+        k3x, k3v = f(x + 0.5 * dtau * k2x, v + 0.5 * dtau * k2v)
+        k4x, k4v = f(x + dtau * k3x, v + dtau * k3v)
+        xn = x + dtau / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x)
+        vn = v + dtau / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        if tau > dtau and xn <= 0.0:
+            s = x / (x - xn)  # linear interpolation of the crossing within the step
+            return tau + s * dtau, -(v + s * (vn - v))
+        x, v, tau = xn, vn, tau + dtau
+
+
+def impact_for_restitution(meff, kn, e):
+    """Contact duration (s) of the linear spring-dashpot impact whose
+    restitution is e: the damping ratio found by bisection on the integrated
+    oscillator (impact_of_damped_oscillator), independent of the closed
+    forms of gamma_n and t_c used by the styles."""
+    lo, hi = 0.0, 1.0  # restitution 1 at zeta = 0, falls monotonically
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        if impact_of_damped_oscillator(mid, 2e-3)[1] > e:
+            lo = mid
+        else:
+            hi = mid
+    tau_c, _ = impact_of_damped_oscillator(0.5 * (lo + hi))
+    return tau_c / math.sqrt(kn / meff)
+
+
 def write_data(path, box, atoms, vel=None):
     """atoms: rows (diameter, density, x, y, z); vel: rows (vx vy vz wx wy wz)."""
     with open(path, "w") as f:

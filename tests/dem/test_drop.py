@@ -1,13 +1,14 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """One sphere dropped on the base (fix wall/base_plane): rebound restitution
-within 1% of e, contact duration within 2% of the analytic t_c (m_eff = m)."""
+within 1% of e, contact duration within 2% of the damped oscillator's
+(m_eff = m) whose restitution is e, integrated in demtest (not the
+styles' closed form)."""
 import math
 import demtest as T
 
 d, rho, kn, kt, e, mu = 1e-3, 2650.0, 1000.0, 800.0, 0.75, 0.445
 m = T.sphere_mass(d, rho)
-g_n = T.gamma_n(m, kn, e)
-tc = T.contact_time(m, kn, g_n)
+tc = T.impact_for_restitution(m, kn, e)
 dt = tc / 1000.0
 v0 = 0.5
 script = T.HEADER.format(boundary="f f f") + f"""

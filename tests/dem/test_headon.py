@@ -1,12 +1,14 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """Head-on impact of two equal spheres (pair gran model lsd): restitution
-within 1% of e, contact duration within 2% of t_c (m_eff = m/2)."""
+within 1% of e, contact duration within 2% of the damped oscillator's
+(m_eff = m/2) whose restitution is e, integrated in demtest (not the
+styles' closed form)."""
 import demtest as T
 
 d, rho, kn, kt, e, mu = 1e-3, 2650.0, 1000.0, 800.0, 0.6, 0.445
 m = T.sphere_mass(d, rho)
 meff = m / 2
-tc = T.contact_time(meff, kn, T.gamma_n(meff, kn, e))
+tc = T.impact_for_restitution(meff, kn, e)
 dt = tc / 1000.0
 v0 = 0.25
 script = T.HEADER.format(boundary="f f f") + f"""

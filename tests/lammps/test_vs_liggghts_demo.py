@@ -11,7 +11,7 @@ through the chaotic collapse: the final height h_f, the runout r_f and
 dE/E_pi (scripts/collapse/metrics.py) must agree within the DEM
 packing-noise floor of this column: the largest relative difference of
 liggghts-collapse runs with dem.seed 12346 and 12347 from the case's seed
-12345, measured 2026-12-16 with the common runout definition (threshold
+12345, with the common runout definition (threshold
 t_r = d_p) and demo t_max 1.5 s: h_f 7.9 %, r_f 1.4 %, dE/E_pi 1.05 %.
 The energy budget of the LAMMPS run closes within 1 % of E_pi."""
 import os

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """collapse.output.RunFile on files written with h5py in the shared schema,
 including a run killed while writing (status 'running', ragged series, a
-half-written frame). The files come from test_output_reader_fake.write_fake_run."""
+half-written frame). The files come from fake_run.write_fake_run."""
 
 import math
 import os
@@ -20,7 +20,7 @@ from collapse.output import STANDARD_SERIES, RunFile, open_run  # noqa: E402
 
 if HERE not in sys.path:
     sys.path.insert(0, HERE)
-from test_output_reader_fake import write_fake_run  # noqa: E402
+from fake_run import write_fake_run  # noqa: E402
 
 
 def test_reads_completed_file(tmp_path):

@@ -111,3 +111,26 @@ def test_reopen_continues_from_a_checkpoint(bin_dir, tmp_path):
         for fr in a["frames"]:
             assert np.array_equal(a["frames"][fr]["position"][:], b["frames"][fr]["position"][:])
     assert len(ET.parse(str(res) + ".xdmf").getroot().findall(".//Grid[@GridType='Uniform']")) == 4
+
+
+def test_fake_run_has_the_writers_layout(bin_dir, tmp_path):
+    """The files the reader and pipeline tests are made of (fake_run.py) have
+    the layout the real writer gives an SPH run: its root attributes, series
+    and frame datasets (a change of the writer's schema fails here)."""
+    import sys
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from fake_run import write_fake_run
+    real = tmp_path / "real.h5"
+    assert run_demo(bin_dir, real, rows=12, n=20).returncode == 0
+    fake = write_fake_run(str(tmp_path / "fake.h5"), "sph", 1.0, n_frames=3, n_series=7)
+
+    def layout(path):
+        with h5py.File(path, "r") as f:
+            frame = f["frames"][sorted(f["frames"])[0]]
+            return (set(f.attrs), set(STANDARD) & set(f["series"]), set(frame), set(frame.attrs),
+                    set(f["series"].attrs))
+    r, k = layout(real), layout(fake)
+    assert k[0] <= r[0], "root attributes the writer does not write: %s" % (k[0] - r[0])
+    assert k[1] == r[1] == set(STANDARD)
+    assert k[2] == r[2], "frame datasets differ: %s" % (k[2] ^ r[2])
+    assert k[3] <= r[3] and k[4] == r[4]

@@ -22,7 +22,7 @@ if HERE not in sys.path:
     sys.path.insert(0, HERE)
 
 from collapse.figures import OUTPUT_PATTERN  # noqa: E402
-from test_output_reader_fake import write_fake_run  # noqa: E402
+from fake_run import write_fake_run  # noqa: E402
 
 A_VALUES = (0.55, 1.0, 2.0)
 VALID_BASE = os.path.join(ROOT, "tests", "data", "valid_base.toml")
@@ -188,7 +188,7 @@ FAKE_SOLVER = """#!/usr/bin/python3
 import os, re, sys, time
 sys.path.insert(0, {here!r})
 sys.path.insert(0, {scripts!r})
-from test_output_reader_fake import write_fake_run
+from fake_run import write_fake_run
 args = sys.argv[1:]
 solver = {solver!r}
 if solver == "sph":

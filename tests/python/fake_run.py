@@ -2,7 +2,8 @@
 """write_fake_run: a run file in the shared schema (common/output.hpp), written
 with h5py, whose deposit moves from the column to a geometric repose deposit.
 Used by test_output_reader.py, test_pipeline.py and the stand-in solvers of
-test_pipeline.py (so it imports neither pytest nor matplotlib)."""
+test_pipeline.py (so it imports neither pytest nor matplotlib); that its
+layout is the real writer's is tested in test_output_schema.py."""
 
 import os
 import sys
@@ -129,18 +130,3 @@ def write_fake_run(path, solver, a, theta=30.0, n_frames=5, n_series=21, status=
             s.attrs["unavailable"] = []
         s["contacts"] = np.arange(len(s["time"]), dtype=float)   # a solver extra
     return path
-
-
-def test_fake_run_follows_the_schema(tmp_path):
-    p = write_fake_run(str(tmp_path / "f.h5"), "dem", 1.0, n_frames=3, n_series=7)
-    with h5py.File(p, "r") as f:
-        for k in ("solver", "case_name", "case_toml", "code_version", "status",
-                  "wall_clock_seconds", "steps", "particles"):
-            assert k in f.attrs, k
-        assert set(STANDARD_SERIES) <= set(f["series"])
-        assert all(f["series"][k].shape == (7,) for k in STANDARD_SERIES)
-        assert sorted(f["frames"]) == ["000000", "000001", "000002"]
-        g = f["frames/000002"]
-        n = g["position"].shape[0]
-        assert g["position"].shape == (n, 3) and g["radius"].shape == (n,)
-        assert g.attrs["time"] == 1.0
