@@ -548,31 +548,8 @@ void check_resource_limits(const Case& c, const ErrAt& err_at) {
 // ------------------------------------------------------------------ resolving
 namespace {
 
-Case resolve(Flat f, const std::string& top_file) {
-  const Schema& s = schema();
-  // Required keys and defaults.
-  for (const auto& k : s.keys) {
-    if (k.full == "include") continue;
-    if (has(f, k.full)) continue;
-    if (k.required)
-      throw CaseError(top_file + ": missing required key '" + k.full + "' (" + std::string(type_name(k.type)) +
-                      ", " + allowed_text(k) + ")");
-    if (k.def) f[k.full] = Entry{*k.def, "(default)", 0};
-  }
-  ErrAt err_at = [&](const std::string& key, const std::string& msg) -> CaseError {
-    auto it = f.find(key);
-    if (it != f.end() && it->second.line > 0) return CaseError(where(it->second.file, it->second.line) + ": " + msg);
-    return CaseError(top_file + ": " + msg);
-  };
-
-  Case c;
-  c.source_path = top_file;
-  c.name = has(f, "name") ? std::get<std::string>(f["name"].value) : fs::path(top_file).stem().string();
-  f["name"] = Entry{c.name, "(derived)", 0};
-  c.description = std::get<std::string>(f.at("description").value);
-  c.gravity = num(f, "gravity");
-
-  // geometry: exactly one of aspect_ratio and h_i
+// geometry: exactly one of aspect_ratio and h_i
+void resolve_geometry(Flat& f, Case& c, const ErrAt& err_at) {
   c.geometry.r_i = num(f, "geometry.r_i");
   bool ha = has(f, "geometry.aspect_ratio"), hh = has(f, "geometry.h_i");
   if (ha == hh)
@@ -589,8 +566,9 @@ Case resolve(Flat f, const std::string& top_file) {
   f["geometry.aspect_ratio"] = Entry{c.geometry.aspect_ratio, "(derived)", 0};
   f["geometry.h_i"] = Entry{c.geometry.h_i, "(derived)", 0};
   c.volume = kPi * c.geometry.r_i * c.geometry.r_i * c.geometry.h_i;
+}
 
-  // run
+void resolve_run(Flat& f, Case& c, const ErrAt& err_at) {
   const std::string end = std::get<std::string>(f.at("run.end").value);
   c.run.end = end == "time" ? EndCondition::time : EndCondition::settled;
   c.run.t_max = num(f, "run.t_max");
@@ -608,8 +586,11 @@ Case resolve(Flat f, const std::string& top_file) {
                             ? num(f, "run.settle_window")
                             : std::max(std::sqrt(2.0 * c.geometry.h_i / c.gravity), 3.0 * c.run.output_interval);
   c.run.checkpoint_every = static_cast<int>(std::get<long>(f.at("run.checkpoint_every").value));
+}
 
-  // dem (needed before the wall: the quasi-static number uses d_p)
+// The grains, their contacts and the step (the walls' friction too: both
+// solvers' walls use wall.mu).
+void resolve_dem(Flat& f, Case& c, const ErrAt& err_at) {
   DemParams& d = c.dem;
   d.d_p = num(f, "dem.d_p");
   d.density = num(f, "dem.density");
@@ -671,13 +652,15 @@ Case resolve(Flat f, const std::string& top_file) {
             : std::pow(d.rotational_resistance, d.dt / d.rotational_resistance_dt_ref);
   }
   d.potential_energy = (1.0 - d.porosity) * d.density * d.density_scale * c.gravity * c.volume * c.geometry.h_i / 2.0;
+}
 
-  // wall
+// The wall's kind, height and speed (needs dem.d_p: the quasi-static number).
+void resolve_wall(Flat& f, Case& c, const ErrAt& err_at, const std::string& top_file) {
   const std::string kind = std::get<std::string>(f.at("wall.kind").value);
   c.wall.kind = kind == "none" ? WallKind::none : kind == "removed" ? WallKind::removed : WallKind::expanding_cylinder;
   c.wall.height_over_hi = num(f, "wall.height_over_hi");
   c.wall.height = c.wall.height_over_hi * c.geometry.h_i;
-  const double qs_scale = c.geometry.r_i * std::sqrt(c.gravity * c.geometry.h_i) / d.d_p;  // u_r per unit qs number
+  const double qs_scale = c.geometry.r_i * std::sqrt(c.gravity * c.geometry.h_i) / c.dem.d_p;  // u_r per unit qs number
   bool hs = has(f, "wall.speed"), hq = has(f, "wall.quasi_static_number");
   if (c.wall.kind == WallKind::expanding_cylinder) {
     if (hs == hq)
@@ -708,8 +691,9 @@ Case resolve(Flat f, const std::string& top_file) {
   }
   f["wall.speed"] = Entry{c.wall.speed, "(derived)", 0};
   f["wall.quasi_static_number"] = Entry{c.wall.quasi_static_number, "(derived)", 0};
+}
 
-  // sph
+void resolve_sph(Flat& f, Case& c, const ErrAt& err_at) {
   SphParams& p = c.sph;
   p.dx = num(f, "sph.dx");
   p.bulk_modulus = num(f, "sph.bulk_modulus");
@@ -746,13 +730,44 @@ Case resolve(Flat f, const std::string& top_file) {
   drucker_prager_constants(p.dp_matching, p.friction_angle, p.cohesion, p.alpha_phi, p.k_c);
   p.particle_mass = p.density * p.dx * p.dx * p.dx;
   p.potential_energy = p.density * c.gravity * c.volume * c.geometry.h_i / 2.0;
+}
+
+Case resolve(Flat f, const std::string& top_file) {
+  const Schema& s = schema();
+  // Required keys and defaults.
+  for (const auto& k : s.keys) {
+    if (k.full == "include") continue;
+    if (has(f, k.full)) continue;
+    if (k.required)
+      throw CaseError(top_file + ": missing required key '" + k.full + "' (" + std::string(type_name(k.type)) +
+                      ", " + allowed_text(k) + ")");
+    if (k.def) f[k.full] = Entry{*k.def, "(default)", 0};
+  }
+  ErrAt err_at = [&](const std::string& key, const std::string& msg) -> CaseError {
+    auto it = f.find(key);
+    if (it != f.end() && it->second.line > 0) return CaseError(where(it->second.file, it->second.line) + ": " + msg);
+    return CaseError(top_file + ": " + msg);
+  };
+
+  Case c;
+  c.source_path = top_file;
+  c.name = has(f, "name") ? std::get<std::string>(f["name"].value) : fs::path(top_file).stem().string();
+  f["name"] = Entry{c.name, "(derived)", 0};
+  c.description = std::get<std::string>(f.at("description").value);
+  c.gravity = num(f, "gravity");
+
+  resolve_geometry(f, c, err_at);
+  resolve_run(f, c, err_at);
+  resolve_dem(f, c, err_at);
+  resolve_wall(f, c, err_at, top_file);
+  resolve_sph(f, c, err_at);
 
   // Counts and memory only once the case is known to fit the machine.
   check_resource_limits(c, err_at);
-  d.n_particles = std::llround(dem_grain_estimate(c));
-  p.n_particles = sph_lattice_count(c.geometry.r_i, c.geometry.h_i, p.dx);
-  d.memory_estimate = dem_memory_estimate(static_cast<double>(d.n_particles));
-  p.memory_estimate = sph_memory_estimate(static_cast<double>(p.n_particles));
+  c.dem.n_particles = std::llround(dem_grain_estimate(c));
+  c.sph.n_particles = sph_lattice_count(c.geometry.r_i, c.geometry.h_i, c.sph.dx);
+  c.dem.memory_estimate = dem_memory_estimate(static_cast<double>(c.dem.n_particles));
+  c.sph.memory_estimate = sph_memory_estimate(static_cast<double>(c.sph.n_particles));
 
   return c;
 }
