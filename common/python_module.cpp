@@ -2,16 +2,19 @@
 //
 // _collapse_common: the case library as a Python extension, so that the
 // post-processing reads a case exactly as the solvers do (one
-// implementation). scripts/collapse/case.py is its only user.
+// implementation). Used by scripts/collapse/case.py and output.py.
 //
 //   resolve(path) -> (True, resolved JSON text) or (False, error message)
 //   schema_text() -> the embedded case schema (TOML)
+//   standard_series() -> the series every run file has (common/output.hpp)
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
 
 #include <string>
 #include <utility>
 
 #include "common/case.hpp"
+#include "common/output.hpp"
 
 namespace py = pybind11;
 
@@ -28,4 +31,7 @@ PYBIND11_MODULE(_collapse_common, m) {
       },
       py::arg("path"), "Read, validate and resolve a case file: (ok, JSON text or error message).");
   m.def("schema_text", &collapse::case_schema_text, "The case schema (common/case_schema.toml).");
+  m.def(
+      "standard_series", [] { return collapse::standard_series_names(); },
+      "The names of the series every run file has, in their order (common/output.hpp).");
 }

@@ -39,18 +39,10 @@ from dataclasses import dataclass  # noqa: E402
 import h5py  # noqa: E402
 import numpy as np  # noqa: E402
 
-STANDARD_SERIES = (
-    "time",
-    "potential_energy",
-    "kinetic_energy",
-    "rotational_energy",
-    "elastic_energy",
-    "dissipated_friction",
-    "dissipated_damping",
-    "dissipated_rotational_resistance",
-    "wall_work",
-    "wall_radius",
-)
+from .case import _extension  # noqa: E402
+
+# the series every run file has, from the writer itself (common/output.cpp)
+STANDARD_SERIES = tuple(_extension().standard_series())
 
 STATUSES = ("running", "completed", "diverged", "interrupted", "failed")
 

@@ -129,4 +129,5 @@ def write_fake_run(path, solver, a, theta=30.0, n_frames=5, n_series=21, status=
         else:
             s.attrs["unavailable"] = []
         s["contacts"] = np.arange(len(s["time"]), dtype=float)   # a solver extra
+        s.attrs["extras"] = ["contacts"]
     return path

@@ -323,7 +323,7 @@ def test_same_deposit_same_runout_dem_and_sph_way(a):
     of d = r_i/35.5) and SPH-like (a lattice of dx = r_i/20: the seed's ratio
     of the two sizes at twice its resolution) gives the same r_f within 1 %
     with the common threshold t_r = max(d, dx), and the same r_99 within
-    1 %. With each solver's own size as the threshold (the old definition)
+    1 %. With each solver's own size as the threshold instead
     DEM runs out further by about (dx - d) / tan(theta), 3 % here. (At the
     seed's own r_i/dx = 10 the lattice sampling alone moves the SPH r_f by up
     to 3 % at a = 0.55: the lattice steps in dx on a slope of 30 deg.)"""

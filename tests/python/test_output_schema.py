@@ -4,6 +4,7 @@
 Uses build/bin/output_writer_demo, a stand-in solver that writes through
 the same collapse::OutputWriter as both solvers.
 """
+import re
 import signal
 import subprocess
 import time
@@ -113,16 +114,26 @@ def test_reopen_continues_from_a_checkpoint(bin_dir, tmp_path):
     assert len(ET.parse(str(res) + ".xdmf").getroot().findall(".//Grid[@GridType='Uniform']")) == 4
 
 
-def test_fake_run_has_the_writers_layout(bin_dir, tmp_path):
+def documented_frame_datasets(solver):
+    """The frame datasets docs/output_schema.md gives the solver."""
+    text = (SOURCE / "docs" / "output_schema.md").read_text()
+    rows = re.findall(r"^\| `(\w+)` \| [^|]+ \| (both|DEM|SPH) \|$", text, re.M)
+    return {name for name, who in rows if who in ("both", solver.upper())}
+
+
+@pytest.mark.parametrize("solver", ["sph", "dem"])
+def test_fake_run_has_the_writers_layout(bin_dir, tmp_path, solver):
     """The files the reader and pipeline tests are made of (fake_run.py) have
-    the layout the real writer gives an SPH run: its root attributes, series
-    and frame datasets (a change of the writer's schema fails here)."""
+    the layout of the real writer (root attributes, standard series, series
+    attributes, frame attributes, taken from a file output_writer_demo
+    writes) and the frame datasets docs/output_schema.md gives the solver
+    (a change of the writer's schema or of the document fails here)."""
     import sys
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     from fake_run import write_fake_run
     real = tmp_path / "real.h5"
     assert run_demo(bin_dir, real, rows=12, n=20).returncode == 0
-    fake = write_fake_run(str(tmp_path / "fake.h5"), "sph", 1.0, n_frames=3, n_series=7)
+    fake = write_fake_run(str(tmp_path / "fake.h5"), solver, 1.0, n_frames=3, n_series=7)
 
     def layout(path):
         with h5py.File(path, "r") as f:
@@ -132,5 +143,6 @@ def test_fake_run_has_the_writers_layout(bin_dir, tmp_path):
     r, k = layout(real), layout(fake)
     assert k[0] <= r[0], "root attributes the writer does not write: %s" % (k[0] - r[0])
     assert k[1] == r[1] == set(STANDARD)
-    assert k[2] == r[2], "frame datasets differ: %s" % (k[2] ^ r[2])
     assert k[3] <= r[3] and k[4] == r[4]
+    assert r[2] <= documented_frame_datasets("sph")  # the stand-in writes SPH frames
+    assert k[2] == documented_frame_datasets(solver), "frame datasets: %s" % (k[2] ^ documented_frame_datasets(solver))
