@@ -80,7 +80,6 @@ struct DemParams {
   double packing_friction_guess = 0.0;  // first try of the porosity search
   RotationalResistanceReference rotational_resistance_reference = RotationalResistanceReference::pfc_auto;
   double dt_fraction = 0.02;
-  bool dt_given = false;
   long seed = 12345;
   bool tallies = true;
 
@@ -88,7 +87,7 @@ struct DemParams {
   double radius = 0;         // d_p / 2
   double mass = 0;           // density * density_scale * pi d^3 / 6
   double inertia = 0;        // 2/5 m r^2
-  double mu = 0, mu_wall = 0;  // tan(friction angles)
+  double mu = 0;             // tan(friction_angle) (the walls': wall.mu)
   // the stiffnesses of the contact springs both engines run (N/m): the given
   // values (contact), or ball and wall stiffnesses in series (pfc_ball)
   double kn_contact = 0, ks_contact = 0, kn_wall_contact = 0, ks_wall_contact = 0;

@@ -228,7 +228,7 @@ thermo {chunk}
 fix visc all viscous {viscous_damping(case)}
 {relax("frictionless", "quiet1", max(n_min, n_max // 4))}
 # 2: the case's friction (pair, walls); the tangential springs load from here
-{friction}{pairs(dv['mu'], dv['mu_wall'])}
+{friction}{pairs(dv['mu'], case['derived']['wall']['mu'])}
 {relax("frictional", "quiet", n_max)}
 dump dpp all local 1 {workdir}/pp.txt {cols}
 dump_modify dpp format "{' '.join(['%.17g'] * PP_COLUMNS)}"
