@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # The standalone SPH solver: library sph_core (used by the tests) and the
 # executable `sph`.
-add_library(sph_core STATIC solver.cpp run.cpp)
+add_library(sph_core STATIC solver.cpp integrator_predictor_corrector.cpp run.cpp)
 target_include_directories(sph_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sph_core PUBLIC collapse_common OpenMP::OpenMP_CXX Eigen3::Eigen)
 target_compile_options(sph_core PRIVATE -O3 -march=native)

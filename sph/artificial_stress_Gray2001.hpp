@@ -50,6 +50,19 @@ struct ArtificialStressGray2001 {
   // f_ij^n for a pair at distance r (kernel value w = W(r)).
   double factor(double w) const { return w > 0.0 ? std::exp(n * std::log(w * inv_W_dx)) : 0.0; }
 
+  // Adds the artificial stress A = fn (R_i + R_j) of a pair to its summed
+  // stress term S (Voigt order) and returns (A g) . w, the pair force's power
+  // per m^2 for the velocity w it acts on.
+  static double add_pair(double fn, const double* Ri, const double* Rj, const double g[3], const double w[3],
+                         double S[6]) {
+    const double axx = fn * (Ri[0] + Rj[0]), ayy = fn * (Ri[1] + Rj[1]), azz = fn * (Ri[2] + Rj[2]);
+    const double axy = fn * (Ri[3] + Rj[3]), axz = fn * (Ri[4] + Rj[4]), ayz = fn * (Ri[5] + Rj[5]);
+    S[0] += axx; S[1] += ayy; S[2] += azz;
+    S[3] += axy; S[4] += axz; S[5] += ayz;
+    return (axx * g[0] + axy * g[1] + axz * g[2]) * w[0] + (axy * g[0] + ayy * g[1] + ayz * g[2]) * w[1] +
+           (axz * g[0] + ayz * g[1] + azz * g[2]) * w[2];
+  }
+
   // R (xx, yy, zz, xy, xz, yz) of a particle with stress sig (same order)
   // and density rho. R = 0 unless a principal stress is tensile. Returns
   // whether R is non-zero.

@@ -18,11 +18,23 @@
 // sideways (a re-spacing of the whole ring would jump particles near the
 // middle of a ring by up to dx/2, an impulse on the material that nothing
 // tallies); arcs stay between dx/2 and dx.
+//
+// Pair interaction (wall_pairs): the material particle i sees a wall
+// particle w with the material's pair terms (material_interaction_Bui2008.hpp),
+// its own stress sigma_i/rho_i^2 plus the wall's isotropic -p_w/rho_w^2 and
+// the artificial viscosity; the relative velocity enters continuity and the
+// velocity gradient, and with a free-slip wall only its normal part does.
+// The wall's density follows the same continuity sum (integrate_density),
+// never below rho0. The cylinder's normal force on the material is the
+// normal force of its Coulomb friction (wall_friction).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include "sph/coulomb_friction.hpp"
+#include "sph/material_interaction_Bui2008.hpp"
 
 namespace sph {
 
@@ -124,8 +136,51 @@ class DynamicBoundaryCrespo2007 {
   // Pressure of a wall particle of density rho (isotropic).
   double pressure(double rho) const { return std::max(0.0, p_.K * (rho / p_.rho0 - 1.0)); }
 
-  std::vector<double>& density() { return rho_; }
-  std::vector<double>& density_half() { return rho_half_; }
+  // The wall particles' part of a stage's extras: density rho, 1/rho and
+  // q = -p/rho^2 (the isotropic stress term of the pair), of the full-step
+  // or the half-step densities.
+  void pair_state(bool half, double* rho, double* inv_rho, double* q) const {
+    const std::vector<double>& wr = half ? rho_half_ : rho_;
+    for (std::size_t w = 0; w < wr.size(); ++w) {
+      const double r = wr[w];
+      rho[w] = r;
+      inv_rho[w] = 1.0 / r;
+      q[w] = -pressure(r) / (r * r);
+    }
+  }
+
+  // Advances the densities by continuity with the rates drho: the half step
+  // (predictor) or the full step from the start-of-step density. Wall
+  // particles never go below the reference density (as in DualSPHysics):
+  // material moving away would otherwise drain it and blow up m/rho in the
+  // velocity gradient of their neighbours.
+  void integrate_density(const double* drho, double dt, bool predictor) {
+    const double r0 = p_.rho0;
+    const long nw = static_cast<long>(rho_.size());
+    if (predictor)
+      for (long w = 0; w < nw; ++w) rho_half_[w] = std::max(r0, rho_[w] + 0.5 * dt * drho[w]);
+    else
+      for (long w = 0; w < nw; ++w) rho_[w] = std::max(r0, rho_[w] + dt * drho[w]);
+  }
+
+  // Safety net (counted by the integrator): a particle below the wall's top
+  // that went through the cylinder of radius r is put back on it, and its
+  // outward radial velocity limited to the wall's. Returns whether it acted.
+  bool clamp(double r, double* x, double* v) const {
+    if (!(x[2] < p_.z_max)) return false;
+    const double ri = std::sqrt(x[0] * x[0] + x[1] * x[1]);
+    if (!(ri > r)) return false;
+    const double nx = x[0] / ri, ny = x[1] / ri;
+    x[0] = r * nx;
+    x[1] = r * ny;
+    const double vr = v[0] * nx + v[1] * ny;
+    if (vr > p_.speed) {
+      v[0] -= (vr - p_.speed) * nx;
+      v[1] -= (vr - p_.speed) * ny;
+    }
+    return true;
+  }
+
   const std::vector<double>& density() const { return rho_; }
   // The angles of each ring's particles (increasing), for checkpoints.
   const std::vector<std::vector<double>>& angles() const { return theta_; }
@@ -179,5 +234,92 @@ class DynamicBoundaryCrespo2007 {
   std::vector<double> cs_;                  // cos, sin of every ring particle
   std::vector<double> rho_, rho_half_;      // ring-major, nz_ levels per particle
 };
+
+// The wall pairs of material particle i (nb[0, count), extra indices
+// s.nm + w): the pair terms on i, the continuity sum of each wall particle
+// into wdrho, the wall's work on the material and its viscous dissipation.
+// Returns the cylinder's horizontal force per unit mass on i in (wax, way).
+template <class Kern, bool AV, bool FreeSlip>
+inline void wall_pairs(const Kern& kern, const ArtificialViscosityMonaghan1992& av, const StageView& s,
+                       const ParticleI& pi, const int* nb, int count, RatesI& ri, double* wdrho, StagePowers& pw,
+                       double& wax, double& way) {
+  const double m = s.m;
+  const double* T = pi.T;
+  const double* vi = pi.v;
+  for (int k = 0; k < count; ++k) {
+    const int j = nb[k];
+    const long w = j - s.nm;
+    PairGeometry q;
+    if (!q.set(kern, pi.x, s.ep + 3 * j, s.supp2)) continue;
+    const double* g = q.g;
+    double u[3] = {vi[0] - s.ev[3 * j], vi[1] - s.ev[3 * j + 1], vi[2] - s.ev[3 * j + 2]};
+    if constexpr (FreeSlip) {
+      const double* n = s.wn + 3 * w;
+      const double un = dot3(u, n);
+      u[0] = un * n[0];
+      u[1] = un * n[1];
+      u[2] = un * n[2];
+    }
+    const double ug = dot3(u, g);
+    const double pw_q = s.wq[w];
+    double Pi = 0.0;
+    if constexpr (AV) {
+      Pi = av.Pi(dot3(u, q.d), q.r2, pi.rho, s.erho[j]);
+      pw.av += m * m * Pi * ug;
+    }
+    // force on i: own stress part, wall pressure part, viscosity
+    const double fix = m * ((T[0] - Pi) * g[0] + T[3] * g[1] + T[4] * g[2]);
+    const double fiy = m * (T[3] * g[0] + (T[1] - Pi) * g[1] + T[5] * g[2]);
+    const double fiz = m * (T[4] * g[0] + T[5] * g[1] + (T[2] - Pi) * g[2]);
+    const double fwx = m * pw_q * g[0], fwy = m * pw_q * g[1], fwz = m * pw_q * g[2];
+    ri.a[0] += fix + fwx;
+    ri.a[1] += fiy + fwy;
+    ri.a[2] += fiz + fwz;
+    wax += fix + fwx;
+    way += fiy + fwy;
+    // Work of the wall on the material, consistent with the energy budget:
+    // the own-stress and viscous parts of the force do work at the wall's
+    // (effective) velocity v_i - u (the rest is stress power and viscous
+    // dissipation), the wall's pressure part at v_i.
+    pw.wall += m * ((fix * (vi[0] - u[0]) + fiy * (vi[1] - u[1]) + fiz * (vi[2] - u[2])) +
+                    (fwx * vi[0] + fwy * vi[1] + fwz * vi[2]));
+    ri.dr += m * ug;
+    wdrho[w] += m * ug;
+    add_velocity_gradient(ri.l, m * s.einv[j], u, g);
+  }
+}
+
+// How hard the cylinder presses particle i (at x, y) inwards, per unit mass,
+// from its horizontal force (wax, way) on i: 0 without wall pairs.
+inline double wall_normal_force(int count, double x, double y, double wax, double way) {
+  const double r = std::sqrt(x * x + y * y);
+  return (count > 0 && r > 0.0) ? std::max(0.0, -(wax * x + way * y) / r) : 0.0;
+}
+
+// Coulomb friction of the cylinder on a particle at x with velocity v that
+// it presses with the normal force an (per unit mass): against the velocity
+// relative to the wall, tangential to it, at most mu an, and never more than
+// stops the sliding within the step. The wall's velocity is radial, so the
+// sliding velocity is the particle's velocity less its radial part; the
+// force is tangential and the wall moves along the normal, so the wall does
+// no work through it: all of its power is dissipated (added to `power` in the
+// corrector).
+inline void wall_friction(double mu, double an, const double* x, const double* v, double m, double dt,
+                          bool predictor, double& ax, double& ay, double& az, double& power) {
+  if (!(mu > 0.0 && an > 0.0)) return;
+  const double r = std::sqrt(x[0] * x[0] + x[1] * x[1]);
+  if (!(r > 0.0)) return;
+  const double nx = x[0] / r, ny = x[1] / r;
+  const double vr = v[0] * nx + v[1] * ny;
+  const double tx = v[0] - vr * nx, ty = v[1] - vr * ny, tz = v[2];
+  const double vt = std::sqrt(tx * tx + ty * ty + tz * tz);
+  if (vt > 0.0) {
+    const double f = coulomb_rate(mu * an, vt, dt, predictor);
+    ax -= f * tx;
+    ay -= f * ty;
+    az -= f * tz;
+    if (!predictor) power += m * f * vt * vt;
+  }
+}
 
 }  // namespace sph

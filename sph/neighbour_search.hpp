@@ -58,11 +58,6 @@ struct PairLists {
   std::vector<long> begin;
   std::vector<int> n_mat, n_mirror, n_wall;
   std::vector<long> range;  // thread t handles [range[t], range[t+1])
-  long total_pairs() const {
-    long s = 0;
-    for (std::size_t i = 0; i < n_mat.size(); ++i) s += n_mat[i] + n_mirror[i] + n_wall[i];
-    return s;
-  }
 };
 
 }  // namespace sph

@@ -37,10 +37,10 @@ SolverParams solver_params(const collapse::Case& c, int threads) {
   p.sound_speed = s.sound_speed;
   p.cfl = s.cfl;
   p.gravity = c.gravity;
-  p.base = s.base == collapse::SlipCondition::free_slip ? GhostBoundary::Base::free_slip
-                                                       : GhostBoundary::Base::no_slip;
-  p.base_repulsion_D = 5.0 * c.gravity * c.geometry.h_i;
-  p.base_repulsion_r0 = 0.25 * s.dx;
+  p.base = s.base == collapse::SlipCondition::free_slip ? GhostBaseBui2008::Base::free_slip
+                                                       : GhostBaseBui2008::Base::no_slip;
+  p.base_repulsion_D = base_repulsion_strength(c.gravity, c.geometry.h_i);
+  p.base_repulsion_r0 = base_repulsion_range(s.dx);
   // rough (no-slip) base: Coulomb friction of the walls' angle; free slip: none
   p.base_friction = s.base == collapse::SlipCondition::no_slip ? c.wall.mu : 0.0;
   p.wall = c.wall.kind == collapse::WallKind::expanding_cylinder;
@@ -118,170 +118,213 @@ void read_checkpoint(const std::string& path, RunCounters& rc, Solver& s) {
   s.load(is);
 }
 
-}  // namespace
-
-RunResult run_case(const collapse::Case& c, const RunOptions& opt) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  };
-  RunResult res;
-  Solver solver(solver_params(c, opt.threads));
-  {
+// One run of a case: the solver, the output file, the end-of-run rule and
+// the counters a checkpoint carries.
+class CaseRun {
+ public:
+  CaseRun(const collapse::Case& c, const RunOptions& opt)
+      : c_(c),
+        opt_(opt),
+        wall_start_(std::chrono::steady_clock::now()),
+        solver_(solver_params(c, opt.threads)),
+        E_pi_(c.sph.potential_energy),
+        interval_(c.run.output_interval),
+        t_max_(c.run.t_max),
+        n_outputs_max_(static_cast<long>(std::ceil(t_max_ / interval_ - 1e-9))),
+        ckpt_(checkpoint_path(opt.output)),
+        end_rule_(collapse::EndOfRunParams{E_pi_, c.run.settle_ke_fraction, c.run.settle_pe_fraction,
+                                           c.run.settle_min_time, c.run.settle_window, c.run.release_gap}) {
     std::vector<double> pos, sig;
     initial_state(c, pos, sig);
-    solver.set_particles(pos, {}, sig);
+    solver_.set_particles(pos, {}, sig);
+    res_.particles = static_cast<long>(solver_.size());
   }
-  res.particles = static_cast<long>(solver.size());
-  const double E_pi = c.sph.potential_energy;
-  const double interval = c.run.output_interval;
-  const double t_max = c.run.t_max;
-  const long n_outputs_max = static_cast<long>(std::ceil(t_max / interval - 1e-9));
-  const std::string ckpt = checkpoint_path(opt.output);
-  const std::vector<std::string> unavailable = {"rotational_energy", "dissipated_rotational_resistance"};
-  // extras: cumulative count of safety-net corrections, neighbour builds, max speed
-  const std::vector<std::string> extras = {"constraint_corrections", "neighbour_builds", "max_speed", "base_force",
-                                           "dissipated_flow", "dissipated_return_mapping", "dissipated_base_friction", "base_work",
-                                           "dissipated_viscosity", "artificial_stress_work", "dissipated_wall_friction"};
 
-  RunCounters rc;
-  std::unique_ptr<collapse::OutputWriter> out;
-  std::vector<double> fpos, fvel, frho, fsig, feps;
+  RunResult run() {
+    start();
+    collapse::install_interrupt_handlers();
+    collapse::Progress progress("sph " + c_.name, t_max_);
+    while (rc_.next_out <= n_outputs_max_) {
+      if (!advance()) break;
+      if (opt_.progress) progress.update(solver_.time(), solver_.steps());
+      if (at_output_ && output()) break;
+      if (collapse::interrupt_requested() || (opt_.max_steps >= 0 && solver_.steps() >= opt_.max_steps)) {
+        status_ = "interrupted";
+        message_ = collapse::interrupt_requested() ? "interrupted by signal"
+                                                   : "step limit " + std::to_string(opt_.max_steps) + " reached";
+        break;
+      }
+    }
+    if (opt_.progress) progress.finish(solver_.time(), solver_.steps());
+    finish();
+    return res_;
+  }
 
-  auto write_row = [&] {
-    const Energies e = solver.energies();
-    collapse::SeriesRow row;
-    row.time = solver.time();
-    row.potential_energy = e.potential;
-    row.kinetic_energy = e.kinetic;
-    row.elastic_energy = e.elastic;
-    row.dissipated_friction = solver.dissipated_plastic();
-    // the numerical terms: viscous dissipation less the artificial stress's work
-    row.dissipated_damping = solver.dissipated_viscosity() - solver.artificial_stress_work();
-    row.wall_work = solver.wall_work();
-    row.wall_radius = solver.wall_radius();
-    out->append_series(row, {static_cast<double>(solver.corrections()),
-                             static_cast<double>(solver.neighbour_builds()), solver.max_speed(),
-                             solver.base_force(), solver.dissipated_flow(), solver.dissipated_return_mapping(),
-                             solver.dissipated_base_friction(), solver.base_work(), solver.dissipated_viscosity(),
-                             solver.artificial_stress_work(), solver.dissipated_wall_friction()});
-    ++rc.rows;
-    out->update_progress(solver.steps(), res.particles, elapsed());
-    return e;
-  };
-  auto write_frame = [&] {
-    solver.gather(solver.position(), 3, fpos);
-    solver.gather(solver.velocity(), 3, fvel);
-    solver.gather(solver.density(), 1, frho);
-    solver.gather(solver.stress(), 6, fsig);
-    solver.gather(solver.plastic_strain(), 1, feps);
-    std::vector<collapse::FrameField> fields = {
-        {"density", 1, frho.data()}, {"stress", 6, fsig.data()}, {"plastic_strain", 1, feps.data()}};
-    out->write_frame(solver.time(), solver.steps(), solver.size(), fpos.data(), fvel.data(), fields);
-    ++rc.frames;
-  };
-  collapse::EndOfRun end_rule(collapse::EndOfRunParams{E_pi, c.run.settle_ke_fraction, c.run.settle_pe_fraction,
-                                                       c.run.settle_min_time, c.run.settle_window,
-                                                       c.run.release_gap});
-  // the deposit is complete at this output (docs/metrics.md, "End of a run")
-  auto deposit_complete = [&](const Energies& e) {
-    const bool done = end_rule.update(solver.time(), e.potential, e.kinetic, solver.wall_clearance());
-    rc.end = end_rule.state();
-    return done;
-  };
+ private:
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  }
 
-  if (opt.resume) {
-    read_checkpoint(ckpt, rc, solver);
-    end_rule.set_state(rc.end);
-    out = collapse::OutputWriter::reopen(opt.output, rc.rows, static_cast<int>(rc.frames));
-  } else {
-    out = std::make_unique<collapse::OutputWriter>(opt.output, "sph", c, unavailable, extras);
+  // A fresh output with the initial row and frame, or the checkpoint's state.
+  void start() {
+    if (opt_.resume) {
+      read_checkpoint(ckpt_, rc_, solver_);
+      end_rule_.set_state(rc_.end);
+      out_ = collapse::OutputWriter::reopen(opt_.output, rc_.rows, static_cast<int>(rc_.frames));
+      return;
+    }
+    const std::vector<std::string> unavailable = {"rotational_energy", "dissipated_rotational_resistance"};
+    const std::vector<std::string> extras = {
+        "constraint_corrections", "neighbour_builds",         "max_speed",
+        "base_force",             "dissipated_flow",          "dissipated_return_mapping",
+        "dissipated_base_friction", "base_work",              "dissipated_viscosity",
+        "artificial_stress_work", "dissipated_wall_friction"};
+    out_ = std::make_unique<collapse::OutputWriter>(opt_.output, "sph", c_, unavailable, extras);
     const Energies e = write_row();
     write_frame();
     deposit_complete(e);
   }
-  collapse::install_interrupt_handlers();
-  collapse::Progress progress("sph " + c.name, t_max);
 
-  std::string status = "completed", message;
-  while (true) {
-    if (rc.next_out > n_outputs_max) break;
-    const double target = std::min(rc.next_out * interval, t_max);
-    double dt = solver.stable_dt();
-    bool at_output = false;
-    if (solver.time() + dt >= target - 1e-9 * dt) {
-      dt = target - solver.time();
-      at_output = true;
+  // One step, shortened to land on the next output time. False when the
+  // state diverged.
+  bool advance() {
+    const double target = std::min(rc_.next_out * interval_, t_max_);
+    double dt = solver_.stable_dt();
+    at_output_ = false;
+    if (solver_.time() + dt >= target - 1e-9 * dt) {
+      dt = target - solver_.time();
+      at_output_ = true;
     }
     if (!(dt > 0.0)) {  // already there (round-off)
       dt = 0.0;
-      at_output = true;
+      at_output_ = true;
     }
-    if (dt > 0.0 && !solver.step(dt)) {
-      status = "diverged";
-      message = solver.divergence().message;
-      std::cerr << "\nsph: " << message << "\n";
-      break;
+    if (dt > 0.0 && !solver_.step(dt)) {
+      status_ = "diverged";
+      message_ = solver_.divergence().message;
+      std::cerr << "\nsph: " << message_ << "\n";
+      return false;
     }
-    if (opt.progress) progress.update(solver.time(), solver.steps());
-    if (at_output) {
-      const long k = rc.next_out++;
-      const Energies e = write_row();
-      const bool final_time = rc.next_out > n_outputs_max;
-      if (e.kinetic > 10.0 * E_pi || !std::isfinite(e.kinetic)) {
-        status = "diverged";
-        message = "diverged at step " + std::to_string(solver.steps()) + " (t = " +
-                  std::to_string(solver.time()) + " s): kinetic energy " + std::to_string(e.kinetic) +
-                  " J exceeds 10 E_pi = " + std::to_string(10.0 * E_pi) + " J (runaway energy)";
-        std::cerr << "\nsph: " << message << "\n";
-        break;
-      }
-      const bool complete = deposit_complete(e);
-      const bool stop = final_time || (complete && c.run.end == collapse::EndCondition::settled);
-      if (k % c.run.frame_every == 0 || stop) write_frame();
-      if (stop) break;
-      if (c.run.checkpoint_every > 0 && k % c.run.checkpoint_every == 0) {
-        write_checkpoint(ckpt, rc, solver);
-        solver.request_rebuild();
-      }
-    }
-    if (collapse::interrupt_requested() || (opt.max_steps >= 0 && solver.steps() >= opt.max_steps)) {
-      status = "interrupted";
-      message = collapse::interrupt_requested() ? "interrupted by signal"
-                                                : "step limit " + std::to_string(opt.max_steps) + " reached";
-      break;
-    }
+    return true;
   }
-  if (opt.progress) progress.finish(solver.time(), solver.steps());
-  if (status == "completed") {
-    const bool settled = end_rule.settled();
-    const double t_f = settled ? end_rule.t_f() : solver.time();
-    out->set_attribute("t_f", t_f);
-    out->set_attribute("settled", settled ? 1.0 : 0.0);
-    res.t_f = t_f;
-    res.settled = settled;
-    out->update_progress(solver.steps(), res.particles, elapsed());
-    out->set_status(collapse::RunStatus::completed, message);
-  } else if (status == "diverged") {
-    out->update_progress(solver.steps(), res.particles, elapsed());
-    out->set_status(collapse::RunStatus::diverged, message);
-  } else {
-    // Resumable. On a signal the checkpoint is brought up to the state
-    // reached (a resumed run then differs from an uninterrupted one by
-    // round-off only: its first neighbour build reorders the particles); a
-    // step limit acts like a kill: --resume continues from the last periodic
-    // checkpoint and reproduces the uninterrupted run exactly.
-    if (collapse::interrupt_requested()) write_checkpoint(ckpt, rc, solver);
-    out->update_progress(solver.steps(), res.particles, elapsed());
-    out->set_status(collapse::RunStatus::interrupted, message);
+
+  // The output at an output time: the series row, the energy guard, the end
+  // of the run, frames and checkpoints. True when the run stops here.
+  bool output() {
+    const long k = rc_.next_out++;
+    const Energies e = write_row();
+    const bool final_time = rc_.next_out > n_outputs_max_;
+    if (e.kinetic > 10.0 * E_pi_ || !std::isfinite(e.kinetic)) {
+      status_ = "diverged";
+      message_ = "diverged at step " + std::to_string(solver_.steps()) + " (t = " + std::to_string(solver_.time()) +
+                 " s): kinetic energy " + std::to_string(e.kinetic) + " J exceeds 10 E_pi = " +
+                 std::to_string(10.0 * E_pi_) + " J (runaway energy)";
+      std::cerr << "\nsph: " << message_ << "\n";
+      return true;
+    }
+    const bool complete = deposit_complete(e);
+    const bool stop = final_time || (complete && c_.run.end == collapse::EndCondition::settled);
+    if (k % c_.run.frame_every == 0 || stop) write_frame();
+    if (stop) return true;
+    if (c_.run.checkpoint_every > 0 && k % c_.run.checkpoint_every == 0) {
+      write_checkpoint(ckpt_, rc_, solver_);
+      solver_.request_rebuild();
+    }
+    return false;
   }
-  res.status = status;
-  res.message = message;
-  res.t_end = solver.time();
-  res.steps = solver.steps();
-  res.wall_seconds = elapsed();
-  res.pairs = solver.pairs_processed();
-  return res;
-}
+
+  Energies write_row() {
+    const Energies e = solver_.energies();
+    collapse::SeriesRow row;
+    row.time = solver_.time();
+    row.potential_energy = e.potential;
+    row.kinetic_energy = e.kinetic;
+    row.elastic_energy = e.elastic;
+    row.dissipated_friction = solver_.dissipated_plastic();
+    // the numerical terms: viscous dissipation less the artificial stress's work
+    row.dissipated_damping = solver_.dissipated_viscosity() - solver_.artificial_stress_work();
+    row.wall_work = solver_.wall_work();
+    row.wall_radius = solver_.wall_radius();
+    // extras: cumulative count of safety-net corrections, neighbour builds, max speed, ...
+    out_->append_series(row, {static_cast<double>(solver_.corrections()),
+                              static_cast<double>(solver_.neighbour_builds()), solver_.max_speed(),
+                              solver_.base_force(), solver_.dissipated_flow(), solver_.dissipated_return_mapping(),
+                              solver_.dissipated_base_friction(), solver_.base_work(), solver_.dissipated_viscosity(),
+                              solver_.artificial_stress_work(), solver_.dissipated_wall_friction()});
+    ++rc_.rows;
+    out_->update_progress(solver_.steps(), res_.particles, elapsed());
+    return e;
+  }
+
+  void write_frame() {
+    solver_.gather(solver_.position(), 3, fpos_);
+    solver_.gather(solver_.velocity(), 3, fvel_);
+    solver_.gather(solver_.density(), 1, frho_);
+    solver_.gather(solver_.stress(), 6, fsig_);
+    solver_.gather(solver_.plastic_strain(), 1, feps_);
+    std::vector<collapse::FrameField> fields = {
+        {"density", 1, frho_.data()}, {"stress", 6, fsig_.data()}, {"plastic_strain", 1, feps_.data()}};
+    out_->write_frame(solver_.time(), solver_.steps(), solver_.size(), fpos_.data(), fvel_.data(), fields);
+    ++rc_.frames;
+  }
+
+  // the deposit is complete at this output (docs/metrics.md, "End of a run")
+  bool deposit_complete(const Energies& e) {
+    const bool done = end_rule_.update(solver_.time(), e.potential, e.kinetic, solver_.wall_clearance());
+    rc_.end = end_rule_.state();
+    return done;
+  }
+
+  // The status, end time and counters into the output and the result.
+  void finish() {
+    if (status_ == "completed") {
+      const bool settled = end_rule_.settled();
+      const double t_f = settled ? end_rule_.t_f() : solver_.time();
+      out_->set_attribute("t_f", t_f);
+      out_->set_attribute("settled", settled ? 1.0 : 0.0);
+      res_.t_f = t_f;
+      res_.settled = settled;
+      out_->update_progress(solver_.steps(), res_.particles, elapsed());
+      out_->set_status(collapse::RunStatus::completed, message_);
+    } else if (status_ == "diverged") {
+      out_->update_progress(solver_.steps(), res_.particles, elapsed());
+      out_->set_status(collapse::RunStatus::diverged, message_);
+    } else {
+      // Resumable. On a signal the checkpoint is brought up to the state
+      // reached (a resumed run then differs from an uninterrupted one by
+      // round-off only: its first neighbour build reorders the particles); a
+      // step limit acts like a kill: --resume continues from the last
+      // periodic checkpoint and reproduces the uninterrupted run exactly.
+      if (collapse::interrupt_requested()) write_checkpoint(ckpt_, rc_, solver_);
+      out_->update_progress(solver_.steps(), res_.particles, elapsed());
+      out_->set_status(collapse::RunStatus::interrupted, message_);
+    }
+    res_.status = status_;
+    res_.message = message_;
+    res_.t_end = solver_.time();
+    res_.steps = solver_.steps();
+    res_.wall_seconds = elapsed();
+    res_.pairs = solver_.pairs_processed();
+  }
+
+  const collapse::Case& c_;
+  const RunOptions& opt_;
+  const std::chrono::steady_clock::time_point wall_start_;
+  RunResult res_;
+  Solver solver_;
+  const double E_pi_, interval_, t_max_;
+  const long n_outputs_max_;
+  const std::string ckpt_;
+  collapse::EndOfRun end_rule_;
+  RunCounters rc_;
+  std::unique_ptr<collapse::OutputWriter> out_;
+  std::vector<double> fpos_, fvel_, frho_, fsig_, feps_;
+  std::string status_ = "completed", message_;
+  bool at_output_ = false;
+};
+
+}  // namespace
+
+RunResult run_case(const collapse::Case& c, const RunOptions& opt) { return CaseRun(c, opt).run(); }
 
 }  // namespace sph

@@ -1,21 +1,25 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 //
-// The SPH core: state of the material particles, boundary particles, pair
-// search and the second-order predictor-corrector (midpoint) step.
+// The SPH core: state of the material particles and boundary particles,
+// the neighbour search, and the step that composes the methods, each in its
+// own file:
 //
 //   continuity  d rho_i/dt = sum_j m_j (v_i - v_j) . grad_i W_ij          (seed Eq. 1)
 //   momentum    d v_i/dt   = sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I) grad_i W_ij + g
 //                                                                          (seed Eq. 2)
+//               (both: material_interaction_Bui2008.hpp)
 //   stress      Drucker-Prager, Bui et al. 2008 (drucker_prager_Bui2008.hpp) (seed Eq. 3)
-//   Pi_ij       Monaghan: (-alpha c mu_ij + beta mu_ij^2) / rho_ij when v_ij . x_ij < 0,
-//               mu_ij = h v_ij . x_ij / (r^2 + 0.01 h^2)
+//   Pi_ij       artificial_viscosity_Monaghan1992.hpp
 //   optional    artificial stress f_ij^n (R_i + R_j) in the pair term against the
 //               tensile instability (artificial_stress_Gray2001.hpp)
+//   base        ghost particles, base friction and repulsion (ghost_base_Bui2008.hpp)
+//   cylinder    dynamic boundary particles (dynamic_boundary_Crespo2007.hpp)
+//   step        predictor-corrector (integrator_predictor_corrector.cpp)
 //
 // Features that are off cost nothing in the pair loops: the pair loop and
 // the particle update are templates on the kernel, artificial viscosity,
-// wall, wall slip, artificial stress, plasticity and tension treatment, and the instance is
-// chosen once, when the solver is set up.
+// wall, wall slip, artificial stress, plasticity and tension treatment, and
+// the instance is chosen once, when the solver is set up.
 #pragma once
 
 #include <cstdint>
@@ -24,9 +28,12 @@
 #include <vector>
 
 #include "sph/artificial_stress_Gray2001.hpp"
+#include "sph/artificial_viscosity_Monaghan1992.hpp"
 #include "sph/drucker_prager_Bui2008.hpp"
 #include "sph/dynamic_boundary_Crespo2007.hpp"
-#include "sph/ghost_boundary.hpp"
+#include "sph/ghost_base_Bui2008.hpp"
+#include "sph/integrator_predictor_corrector.hpp"
+#include "sph/material_interaction_Bui2008.hpp"
 #include "sph/neighbour_search.hpp"
 
 namespace sph {
@@ -37,7 +44,7 @@ struct SolverParams {
   KernelKind kernel = KernelKind::cubic_spline;
   double dx = 0, h = 0;
   double rho0 = 0, mass = 0;
-  double rho_min_fraction = 0.8;  // density floor (see UpdateKernel)
+  double rho_min_fraction = 0.8;  // density floor (see PredictorCorrector::correct)
   double K = 0, G = 0;
   double alpha_phi = 0, k_c = 0, sin_psi = 0;
   bool plastic = true, tension_treatment = true;
@@ -46,9 +53,9 @@ struct SolverParams {
   double sound_speed = 0;  // c in the time step and the artificial viscosity
   double cfl = 0.2;
   double gravity = 9.81;
-  GhostBoundary::Base base = GhostBoundary::Base::no_slip;
-  double base_repulsion_D = 0.0;  // m^2/s^2 (0: off), see base_repulsion()
-  double base_repulsion_r0 = 0.0; // m
+  GhostBaseBui2008::Base base = GhostBaseBui2008::Base::no_slip;
+  double base_repulsion_D = 0.0;  // m^2/s^2 (0: off), see base_repulsion_strength()
+  double base_repulsion_r0 = 0.0; // m, see base_repulsion_range()
   double base_friction = 0.0;     // Coulomb coefficient of the base on the first layer (0: off)
   bool periodic_x = false, periodic_y = false;  // box [0, L) (tests)
   double Lx = 0, Ly = 0;
@@ -119,7 +126,6 @@ class Solver {
   // Work of the boundaries on the material: wall particles plus the base
   // (mirror particles and base repulsion).
   double wall_work() const { return e_wall_ + e_base_work_; }
-  double cylinder_work() const { return e_wall_; }
   double base_work() const { return e_base_work_; }
   double wall_radius() const;
   // Vertical force (N) of the mirror particles on the material at the last
@@ -154,14 +160,13 @@ class Solver {
   void balance_thread_ranges();       // sets pl_.range
   void build_pair_lists(double cut2);  // for the thread ranges in pl_.range
   void refresh_extras(double t, bool half);
-  void rates(bool half);
-  void update(double dt, bool predictor);
   bool check_state();
 
   SolverParams p_;
   DruckerPragerBui2008 dp_;
   ArtificialStressGray2001 as_;
-  GhostBoundary ghosts_;
+  ArtificialViscosityMonaghan1992 av_;
+  GhostBaseBui2008 ghosts_;
   DynamicBoundaryCrespo2007 wall_;
   double support_ = 0, cutoff_ = 0;
   int threads_ = 1;
@@ -180,13 +185,16 @@ class Solver {
   std::vector<double> acc_, drho_, L_, lambda_dot_;
   std::vector<std::vector<double>> tacc_, tdrho_, tL_, twdrho_;
   std::vector<double> wdrho_;
-  std::vector<double> sr2_, inv_rho_, mirror_az_, wall_an_;  // wall_an_: inward wall force per mass  // sigma/rho^2, 1/rho of the stage
+  // sigma/rho^2 and 1/rho of the stage; the mirrors' vertical force and
+  // the cylinder's inward force on each particle, per unit mass
+  std::vector<double> sr2_, inv_rho_, mirror_az_, wall_an_;
   std::vector<double> asR_, easR_;  // artificial stress R of the material and of the mirrors (when on)
   std::vector<uint8_t> astens_, eastens_;  // whether that R is non-zero
   // extras: mirror [0, nm), wall [nm, nm + nw)
   std::vector<int> msrc_;
   std::vector<uint8_t> mxf_;
-  std::vector<double> epos_, evel_, erho_, esig_, esr2_, einv_rho_, enorm_, wsr2_;
+  std::vector<double> epos_, evel_, erho_, esig_, esr2_, einv_rho_, enorm_;
+  std::vector<double> wq_;  // -p/rho^2 of the wall particles
   std::size_t nm_ = 0, nw_ = 0;
   // neighbour search
   CellGrid grid_;
@@ -200,18 +208,17 @@ class Solver {
   double e_wall_friction_ = 0;
   double stage_av_power_ = 0, stage_wall_power_ = 0, stage_mirror_power_ = 0, mirror_force_z_ = 0;
   double stage_as_power_ = 0;
-  std::vector<double> tpower_;  // per thread, kPowers values (solver.cpp)
+  std::vector<StagePowers> tpower_;  // per thread
   Diverged div_;
   long pairs_processed_ = 0, builds_ = 0, corrections_ = 0;
 
   using RatesFn = void (*)(Solver&, bool);
-  using UpdateFn = void (*)(Solver&, double, bool);
   RatesFn rates_fn_ = nullptr;
   UpdateFn update_fn_ = nullptr;
   template <class Kern, bool AV, bool AS, bool Wall, bool FreeSlip>
   friend struct RatesKernel;
   template <bool Plastic, bool Tension>
-  friend struct UpdateKernel;
+  friend struct PredictorCorrector;
   friend struct Dispatch;
 };
 

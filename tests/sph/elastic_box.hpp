@@ -27,7 +27,7 @@ inline sph::SolverParams elastic_box(sph::KernelKind kernel, double dx, double h
   p.sound_speed = collapse::p_wave_speed(p.K, p.G, p.rho0);  // the solver's c, as a case gives it
   p.cfl = 0.2;
   p.gravity = 0;
-  p.base = sph::GhostBoundary::Base::free_slip;
+  p.base = sph::GhostBaseBui2008::Base::free_slip;
   p.periodic_x = p.periodic_y = true;
   p.Lx = p.Ly = nxy * dx;
   p.wall = false;
