@@ -11,3 +11,9 @@ target_link_libraries(sph PRIVATE sph_core)
 
 add_executable(sph_bench bench_main.cpp)
 target_link_libraries(sph_bench PRIVATE sph_core)
+# The pair loop is written over small arrays (stress sums, forces, velocity
+# gradients); packing them into vector registers costs more shuffles than it
+# saves (measured: 15-25 % slower on the a = 2.0 column), so solver.cpp, which
+# composes the pair functions into that loop, is compiled without SLP
+# vectorization.
+set_source_files_properties(solver.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)

@@ -240,8 +240,8 @@ class DynamicBoundaryCrespo2007 {
 // into wdrho, the wall's work on the material and its viscous dissipation.
 // Returns the cylinder's horizontal force per unit mass on i in (wax, way).
 template <class Kern, bool AV, bool FreeSlip>
-inline void wall_pairs(const Kern& kern, const ArtificialViscosityMonaghan1992& av, const StageView& s,
-                       const ParticleI& pi, const int* nb, int count, RatesI& ri, double* wdrho, StagePowers& pw,
+[[gnu::always_inline]] inline void wall_pairs(const Kern kern, const ArtificialViscosityMonaghan1992 av, const StageView s,
+                       const ParticleI pi, const int* nb, int count, RatesI& ri, double* wdrho, StagePowers& pw,
                        double& wax, double& way) {
   const double m = s.m;
   const double* T = pi.T;

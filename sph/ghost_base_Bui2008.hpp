@@ -84,8 +84,8 @@ inline bool clamp_above_base(double* x, double* v) {
 // normal force). Tallies the mirrors' work on the material (pw.mirror), the
 // viscous dissipation and the artificial stress work.
 template <class Kern, bool AV, bool AS>
-inline double mirror_pairs(const Kern& kern, const ArtificialViscosityMonaghan1992& av,
-                           const ArtificialStressGray2001& as, const StageView& s, long i, const ParticleI& pi,
+[[gnu::always_inline]] inline double mirror_pairs(const Kern kern, const ArtificialViscosityMonaghan1992 av,
+                           const ArtificialStressGray2001& as, const StageView s, long i, const ParticleI pi,
                            const int* nb, int count, RatesI& ri, StagePowers& pw) {
   const double m = s.m;
   const double* T = pi.T;

@@ -13,7 +13,9 @@
 // gradient) serve the boundary pairs of ghost_base_Bui2008.hpp and
 // dynamic_boundary_Crespo2007.hpp. Everything here is inline: the pair loop
 // (solver.cpp) composes these functions, per feature set, into one loop at
-// compile time.
+// compile time. The views, the kernel and the viscosity are taken by value:
+// copies local to the loop, which the compiler keeps in registers (through a
+// reference, every store into the rate buffers could alias them).
 #pragma once
 
 #include <cmath>
@@ -116,8 +118,8 @@ inline void add_velocity_gradient(double* L, double c, const double u[3], const 
 // adds the pair terms to i's sums ri and to j's rows of the thread's
 // buffers acc, drho, L.
 template <class Kern, bool AV, bool AS>
-inline void material_pairs(const Kern& kern, const ArtificialViscosityMonaghan1992& av,
-                           const ArtificialStressGray2001& as, const StageView& s, long i, const ParticleI& pi,
+[[gnu::always_inline]] inline void material_pairs(const Kern kern, const ArtificialViscosityMonaghan1992 av,
+                           const ArtificialStressGray2001& as, const StageView s, long i, const ParticleI pi,
                            const int* nb, int count, RatesI& ri, double* acc, double* drho, double* L,
                            StagePowers& pw) {
   const double m = s.m;

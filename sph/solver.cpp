@@ -81,9 +81,10 @@ struct RatesKernel {
   }
 
   // The pairs of thread t's own pair lists: the particle range the lists were
-  // built for (balanced by pair work), not the even split.
-  static StagePowers pairs(Solver& s, const StageView& v, const Kern& kern, int t) {
-    const ArtificialViscosityMonaghan1992& av = s.av_;
+  // built for (balanced by pair work), not the even split. The tallies go
+  // to s.tpower_[t] (pw, a local that is not returned, stays in registers).
+  static void pairs(Solver& s, const StageView v, const Kern kern, int t) {
+    const ArtificialViscosityMonaghan1992 av = s.av_;
     const ArtificialStressGray2001& as = s.as_;
     double* acc = s.tacc_[t].data();
     double* drho = s.tdrho_[t].data();
@@ -109,7 +110,7 @@ struct RatesKernel {
       for (int c = 0; c < 9; ++c) L[9 * i + c] += ri.l[c];
     }
     pw.mirror_fz *= v.m;
-    return pw;
+    s.tpower_[t] = pw;
   }
 
   // Adds the other threads' buffers into thread 0's, rows [b, e) (and the
@@ -152,7 +153,7 @@ struct RatesKernel {
       thread_range(static_cast<long>(s.n_), T, t, b, e);
       prepare(s, half, t, b, e);
 #pragma omp barrier
-      s.tpower_[t] = pairs(s, v, kern, t);
+      pairs(s, v, kern, t);
 #pragma omp barrier
       if (T > 1) reduce(s, t, b, e);
     }
@@ -450,7 +451,7 @@ void Solver::rebuild() {
 
 void Solver::balance_thread_ranges() {
   // Thread t builds and evaluates the pair lists of particles
-  // [range[t], range[t+1]). An even split by particle count gave thread 0
+  // [range[t], range[t+1]). An even split by particle count would give thread 0
   // the base layer with all its mirror pairs (54 % of the pair work with 2
   // threads on the paper's a = 2 column), so the split is by estimated pair
   // work instead: a particle's candidates are the material particles of its
