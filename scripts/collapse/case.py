@@ -202,9 +202,9 @@ def case_toml(resolved: dict, overrides: dict | None = None) -> str:
 
 # Single-core cost of one particle-step in the production phases, measured
 # on the project's 2-core machine (2026-12-16, paper columns): DEM collapse
-# about 1e7 particle-steps/s, SPH about 4e5 (material, ghost and wall
+# about 4e6 particle-steps/s, SPH about 4e5 (material, ghost and wall
 # particles together). Only used to order runs, longest first.
-_SECONDS_PER_PARTICLE_STEP = {"dem": 1.0e-7, "lammps": 1.0e-7, "sph": 2.5e-6}
+_SECONDS_PER_PARTICLE_STEP = {"dem": 2.5e-7, "lammps": 2.5e-7, "sph": 2.5e-6}
 
 
 def estimated_run_seconds(resolved: dict, solver: str) -> float:

@@ -157,7 +157,7 @@ TEST(CaseReader, StiffnessConvention) {
   fs::create_directories(dir);
   auto with = [&](const std::string& value) {
     fs::path p = dir / "case.toml";
-    std::ofstream(p) << "include = \"" << (kSource / "cases/paper/a1.0.toml").string() << "\"\n[dem]\n"
+    std::ofstream(p) << "include = \"" << (kSource / "cases/paper_strict/a1.0.toml").string() << "\"\n[dem]\n"
                      << (value.empty() ? "" : "stiffness_convention = " + value + "\n");
     return load_case(p.string());
   };
