@@ -132,6 +132,12 @@ Vars case_variables(const Case& c, const Layout& g, const std::string& out_dir, 
                             : fmt(p.rotational_resistance_dt_ref)},
       {"tallies", p.tallies ? "on" : "off"},
       {"skin", fmt(0.1 * d)},
+      // the neighbour bins: the full cutoff (d + skin), not the engines'
+      // default of half of it. The box is 7 r_i wide for the runout and
+      // mostly empty; with half-cutoff bins the stencil walks 125 bins per
+      // grain, with full-cutoff bins 27. Measured on the paper a = 2 column
+      // (38 923 grains, first 0.03 s of the collapse): 114 -> 132-139 steps/s.
+      {"binsize", fmt(1.1 * d)},
       {"box_r", fmt(box_r)},
       {"box_zhi", fmt(box_zhi)},
       {"ins_r", fmt(ins_r)},
