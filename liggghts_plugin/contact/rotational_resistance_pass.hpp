@@ -20,19 +20,20 @@
 namespace collapse {
 namespace contact {
 
-inline double rotational_resistance_pass(int n, double** omega, double** torque, const double* radius,
-                                         const double* rmass, const int* mask, int groupbit, double f,
-                                         double dt, bool exact) {
-  const double g = exact ? rotational_resistance_impulse_factor(f) : f;
+// The loop, compiled once per rule: the per-step rule reads no torque.
+template <bool Exact>
+double rotational_resistance_loop(int n, double** omega, double** torque, const double* radius,
+                                  const double* rmass, const int* mask, int groupbit, double f,
+                                  double dt) {
+  const double g = Exact ? rotational_resistance_impulse_factor(f) : f;
   double removed = 0;
   for (int i = 0; i < n; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double inertia = 0.4 * rmass[i] * radius[i] * radius[i];
-    const double k = (g - f) * dt / inertia;   // 0 per step
     double before = 0, after = 0;
     for (int c = 0; c < 3; ++c) {
       const double w = omega[i][c];
-      const double w_new = f * w + k * torque[i][c];
+      const double w_new = Exact ? f * w + (g - f) * dt / inertia * torque[i][c] : f * w;
       before += w * w;
       after += w_new * w_new;
       omega[i][c] = w_new;
@@ -40,6 +41,13 @@ inline double rotational_resistance_pass(int n, double** omega, double** torque,
     removed += 0.5 * inertia * (before - after);
   }
   return removed;
+}
+
+inline double rotational_resistance_pass(int n, double** omega, double** torque, const double* radius,
+                                         const double* rmass, const int* mask, int groupbit, double f,
+                                         double dt, bool exact) {
+  return exact ? rotational_resistance_loop<true>(n, omega, torque, radius, rmass, mask, groupbit, f, dt)
+               : rotational_resistance_loop<false>(n, omega, torque, radius, rmass, mask, groupbit, f, dt);
 }
 
 }  // namespace contact
