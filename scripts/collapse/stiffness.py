@@ -6,7 +6,9 @@ The case's column (the project's packing) is run at rest under gravity with
 stock LIGGGHTS Hertz-Mindlin contacts (``model hertz tangential history``,
 pair and walls) and the grains' elastic constants (case keys
 ``dem.youngs_modulus``, ``dem.poisson``, ``dem.wall_youngs_modulus``), until
-the kinetic energy has died away. Then every contact's secant stiffness is
+the kinetic energy has died away (the grains first shrunk by the packing's
+largest overlap, relieve_overlaps, when the packing was made with softer
+springs). Then every contact's secant stiffness is
 measured from the engine's own forces and displacements:
 
 - normal: k_n = F_n / delta_n (the overlap);
@@ -150,13 +152,114 @@ write_data {data}.tmp
     os.remove(f"{data}.tmp")
 
 
+def _atoms_section(lines):
+    """(first, last) line indices of the data file's Atoms rows."""
+    start = next(i for i, l in enumerate(lines) if l.split("#")[0].strip() == "Atoms") + 1
+    while not lines[start].strip():
+        start += 1
+    end = start
+    while end < len(lines) and lines[end].strip():
+        end += 1
+    return start, end
+
+
+def relieve_overlaps(data, r_i):
+    """Shrink every grain of a data file (atom_style sphere: id type diameter density x y z ...) by the
+    same amount, so that no grain overlaps another grain, the base z = 0 or the cylinder r_i; the mass is
+    kept (density x (d/d')^3). Returns the diameter change (m, 0 when nothing overlaps) and the largest
+    overlaps found.
+
+    Why: a packing made with softened linear springs carries the column's weight on overlaps
+    F/k_soft, 1000 times larger than Hertz's at Table 1 / 1000. Hertz contacts at those overlaps would
+    push with thousands of grain weights and store several E_pi of elastic energy: the column would
+    burst instead of relaxing. Shrunk by the largest overlap (a few 1e-4 d_p in the paper columns:
+    a Hertz stiffness changes by half that fraction, sqrt(R)), the grains touch or nearly touch and
+    settle onto Hertz overlaps under their own weight, from the same arrangement."""
+    from scipy.spatial import cKDTree
+
+    lines = Path(data).read_text().split("\n")
+    a, b = _atoms_section(lines)
+    rows = [l.split() for l in lines[a:b]]
+    d = np.array([float(r[2]) for r in rows])
+    x = np.array([[float(r[4]), float(r[5]), float(r[6])] for r in rows])
+    R = 0.5 * d
+    pairs = cKDTree(x).query_pairs(2 * R.max() * (1 + 1e-9), output_type="ndarray")
+    dpp = (R[pairs[:, 0]] + R[pairs[:, 1]] - np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1)
+           if len(pairs) else np.zeros(1))
+    d_base = R - x[:, 2]
+    d_cyl = R - (r_i - np.hypot(x[:, 0], x[:, 1]))
+    worst = {"particle_particle": float(max(0.0, dpp.max())), "base": float(max(0.0, d_base.max())),
+             "cylinder": float(max(0.0, d_cyl.max()))}
+    # a pair overlap falls by the diameter change, a wall overlap by half of it
+    shrink = max(worst["particle_particle"], 2 * worst["base"], 2 * worst["cylinder"])
+    if shrink > 0:
+        for i, r in enumerate(rows):
+            dn = d[i] - shrink
+            r[2] = repr(dn)
+            r[3] = repr(float(r[3]) * (d[i] / dn) ** 3)
+            lines[a + i] = " ".join(r)
+        Path(data).write_text("\n".join(lines))
+    return shrink, worst
+
+
+def read_grains(data):
+    """Diameters and positions (n, 3) of the Atoms rows of a data file (atom_style sphere)."""
+    lines = Path(data).read_text().split("\n")
+    a, b = _atoms_section(lines)
+    rows = [l.split() for l in lines[a:b]]
+    return (np.array([float(r[2]) for r in rows]),
+            np.array([[float(r[4]), float(r[5]), float(r[6])] for r in rows]))
+
+
+def force_map(case, data):
+    """The hybrid stiffness without a Hertz run: every contact of the case's own linear packing at rest
+    (data: its data file) keeps its normal force F = k delta (kn_contact, kn_wall_contact of the case:
+    the packing must have been made with them), and gets the Hertz secant stiffness F/delta_H(F) and
+    Mindlin's tangential stiffness 8 G* sqrt(R* delta_H(F)) of the grain material under that force.
+    The assumption: the force network of a static packing under its weight is set by the geometry and
+    the weight, not by the contact law (exact for rigid grains; the overlaps are 1e-4 to 1e-2 d_p
+    either way). Returns contacts() -like arrays with delta = delta_H and the tangential pair (Ft, xi)
+    = (F, F / k_t), so that secant_stiffnesses() aggregates k_t weighted by the normal force."""
+    from scipy.spatial import cKDTree
+
+    d, x = read_grains(data)
+    R = 0.5 * d
+    dv, r_i = case["derived"]["dem"], case["geometry"]["r_i"]
+    mat = materials(case)
+    pairs = cKDTree(x).query_pairs(2 * R.max() * (1 + 1e-9), output_type="ndarray")
+    gap = np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1) if len(pairs) else np.zeros(0)
+    overlap = (R[pairs[:, 0]] + R[pairs[:, 1]] - gap) if len(pairs) else np.zeros(0)
+    z = 0.5 * (x[pairs[:, 0], 2] + x[pairs[:, 1], 2]) if len(pairs) else np.zeros(0)
+    touch = overlap > 0
+    sets = {"pp": (dv["kn_contact"], overlap[touch], z[touch], mat["pp"])}
+    rho = np.hypot(x[:, 0], x[:, 1])
+    ov_cyl, ov_base = R - (r_i - rho), R - x[:, 2]
+    wall_overlap = np.concatenate([ov_cyl[ov_cyl > 0], ov_base[ov_base > 0]])
+    wall_z = np.concatenate([x[ov_cyl > 0, 2], x[ov_base > 0, 2]])
+    sets["pw"] = (dv["kn_wall_contact"], wall_overlap, wall_z, mat["pw"])
+    out = {}
+    for kind, (k_lin, ov, zz, m) in sets.items():
+        F = k_lin * ov
+        dH = np.array([hertz_overlap(f, m["E_star"], m["R_star"]) for f in F])
+        kt = 8.0 * m["G_star"] * np.sqrt(m["R_star"] * dH)
+        out[kind] = dict(Fn=F, delta=dH, Ft=F, xi=F / kt if len(F) else F, z=zz)
+    out["pw_counts"] = {"cylinder": int(np.sum(ov_cyl > 0)), "base": int(np.sum(ov_base > 0))}
+    return out
+
+
 def data_types(data):
     m = re.search(r"^\s*(\d+) atom types", Path(data).read_text(), flags=re.M)
     return int(m.group(1))
 
 
-def hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, workdir):
-    """The Hertz-Mindlin relaxation at rest, then the per-contact dumps (pp.txt, atoms.txt)."""
+def hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, workdir, relieved=False, mu_pack=0.0):
+    """The Hertz-Mindlin relaxation at rest, then the per-contact dumps (pp.txt, atoms.txt).
+    relieved: the grains were shrunk (relieve_overlaps) and stand apart by up to the shrink; they
+    first fall onto each other and the base without the background damping (under it they would
+    sink at its terminal speed, g / (2 ratio omega) = 0.3 mm/s in the paper columns).
+    mu_pack: the friction the packing was made with (its packing.json), which holds the packing's
+    structure while the overlaps re-equilibrate; frictionless grains would compact a packing made
+    with friction (a paper column, mu_pack = 0.13: 60 % of the weight still sinking after 5 ms)."""
     d, dv = case["dem"], case["derived"]["dem"]
     ntypes = data_types(data)
     wall = ntypes  # the last type: the walls' material
@@ -191,6 +294,12 @@ variable st{tag} equal step
 print "RELAXED {tag} steps ${{st{tag}}} ekin ${{ekin}}"
 """
     friction = f"fix m4 all property/global coefficientFriction peratomtypepair {ntypes} "
+    # the fall ends when the column rests on the base (its force within 2 % of the weight) and the fall's
+    # kinetic energy (about M g x the settling, a few 1e-2 E_pi) has died in the contacts to 1e-5 E_pi:
+    # the base force alone is met for an instant when the bottom layer lands and the rest still falls
+    fall = ("# 0: the shrunk grains fall together, undamped, until they rest on the base\n"
+            f"variable landed equal (abs(c_fbase-v_weight)<0.02*v_weight)*(v_ekin<{1e-5 * E_pi})\n"
+            + relax("fall", "landed", max(n_min, n_max // 2)) if relieved else "")
     return HEADER + f"""hard_particles yes
 read_data {data}
 neighbor {0.1 * d['d_p']} bin
@@ -198,7 +307,7 @@ neigh_modify delay 0
 fix m1 all property/global youngsModulus peratomtype {E}
 fix m2 all property/global poissonsRatio peratomtype {nu}
 fix m3 all property/global coefficientRestitution peratomtypepair {ntypes} {pairs(d['restitution'], d['wall_restitution'])}
-{friction}{pairs(0.0, 0.0)}
+{friction}{pairs(mu_pack, mu_pack)}
 pair_style gran model hertz tangential history
 pair_coeff * *
 timestep {dt}
@@ -213,20 +322,19 @@ variable ekin equal ke+c_rke
 compute fbase all reduce sum f_force_base[3]
 compute fcyl all reduce sum f_force_cyl[3]
 variable weight equal mass(all)*{case['gravity']}
-# at rest: the kinetic energy below the threshold and the walls carrying the
-# weight (frictionless: the base alone) within 1e-3
-variable quiet1 equal (v_ekin<{100 * ke_fraction * E_pi})*(abs(c_fbase-v_weight)<1e-3*v_weight)
+# at rest: the kinetic energy below the threshold and the walls (base and
+# cylinder) carrying the weight within 1e-3
+variable quiet1 equal (v_ekin<{100 * ke_fraction * E_pi})*(abs(c_fbase+c_fcyl-v_weight)<1e-3*v_weight)
 variable quiet equal (v_ekin<{ke_fraction * E_pi})*(abs(c_fbase+c_fcyl-v_weight)<1e-3*v_weight)
 thermo_style custom step atoms ke c_rke c_fbase c_fcyl v_weight
 thermo_modify lost error norm no
 thermo {chunk}
-# 1: frictionless, as the project's packing, with a background viscous
-# damping: the overlaps of the (linear) packing re-equilibrate under the
-# weight without locking in and without an elastic burst (a packing made
-# with softer springs has larger overlaps); the damping stays on in 2: it
-# changes no state at rest, only how fast the column gets there
-fix visc all viscous {viscous_damping(case)}
-{relax("frictionless", "quiet1", max(n_min, n_max // 4))}
+# 1: the packing's own friction mu_pack = {mu_pack}, with a background
+# viscous damping: the overlaps re-equilibrate under the weight in the
+# packing's structure; the damping stays on in 2: it changes no state at
+# rest, only how fast the column gets there
+{fall}fix visc all viscous {viscous_damping(case)}
+{relax("packing", "quiet1", max(n_min, n_max // 4))}
 # 2: the case's friction (pair, walls); the tangential springs load from here
 {friction}{pairs(dv['mu'], case['derived']['wall']['mu'])}
 {relax("frictional", "quiet", n_max)}
@@ -363,8 +471,13 @@ def pack(case_path, case, out_dir, driver):
 
 
 def calibrate(case_path, out_dir, packing=None, driver=None, dt_fraction=0.04, t_min=None, t_max=None,
-              ke_fraction=1e-9, nbins=5, log=print):
-    """The whole measurement; returns the result dictionary (also written to out_dir/stiffness.json)."""
+              ke_fraction=1e-9, nbins=5, relieve=False, method="hertz_run", log=print):
+    """The whole measurement; returns the result dictionary (also written to out_dir/stiffness.json).
+    method: "hertz_run" (the column relaxed with Hertz-Mindlin contacts, the measurement) or
+    "force_map" (the linear packing's contact forces mapped through Hertz-Mindlin theory, force_map:
+    seconds instead of minutes to hours, an approximation the README compares with the run)."""
+    if method not in ("hertz_run", "force_map"):
+        raise ValueError(f"method = {method!r}: allowed hertz_run, force_map")
     t0 = time.time()
     case = load_case(case_path)
     driver = str(driver or build_dir() / "bin" / "liggghts-collapse")
@@ -385,6 +498,19 @@ def calibrate(case_path, out_dir, packing=None, driver=None, dt_fraction=0.04, t
     else:
         data = out / "hertz_packing.data"
         restart_to_data(driver, packing, data, out)
+    if method == "force_map":
+        t1 = time.time()
+        c = force_map(case, data)
+        timing["force_map_s"] = time.time() - t1
+        return _result(case_path, case, packing, c, {"method": "force_map"}, timing, t0, out, nbins)
+    shrink, worst = relieve_overlaps(data, case["geometry"]["r_i"]) if relieve else (0.0, None)
+    if shrink > 0:
+        log(f"grains shrunk by {shrink:.3g} m ({shrink / case['dem']['d_p']:.3g} d_p): the packing's overlaps "
+            f"(largest {worst['particle_particle']:.3g} m) relieved")
+    mu_pack = 0.0
+    pj = packing.parent / "packing.json"
+    if pj.exists():
+        mu_pack = float(json.loads(pj.read_text()).get("mu_pack", 0.0))
     dt = hertz_step(case, dt_fraction)
     # long enough for elastic waves to cross the column many times: the
     # kinetic energy test decides when the column is at rest
@@ -392,16 +518,30 @@ def calibrate(case_path, out_dir, packing=None, driver=None, dt_fraction=0.04, t
     t_min = t_min if t_min is not None else 10 * 2 * math.pi / column_frequency(case)
     t_max = t_max if t_max is not None else max(0.02, 50 * t_min)
     chunk = 500
-    (out / "hertz.in").write_text(hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, out))
+    (out / "hertz.in").write_text(hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, out,
+                                                   relieved=shrink > 0, mu_pack=mu_pack))
     log(f"Hertz-Mindlin relaxation (dt = {dt:.4g} s) ...")
     t1 = time.time()
     p = _run([driver, "-in", str(out / "hertz.in"), "-echo", "none", "-log", str(out / "hertz.log")], str(out))
     timing["hertz_s"] = time.time() - t1
     phases = {m.group(1): int(m.group(2)) for m in re.finditer(r"RELAXED (\w+) steps (\d+) ekin (\S+)", p.stdout)}
     m = list(re.finditer(r"RELAXED (\w+) steps (\d+) ekin (\S+)", p.stdout))
-    steps, ekin = (int(m[-1].group(2)), float(m[-1].group(3))) if len(m) == 2 else (None, None)
+    steps, ekin = (int(m[-1].group(2)), float(m[-1].group(3))) if m and m[-1].group(1) == "frictional" else (None, None)
     c = contacts(_last_frame(out / "pp.txt", PP_COLUMNS), _last_frame(out / "atoms.txt", 17),
                  case["geometry"]["r_i"])
+    run = {"method": "hertz_run", "dt": dt, "steps": steps, "steps_fall": phases.get("fall"),
+           "steps_packing_friction": phases.get("packing"), "mu_pack": mu_pack,
+           "time": steps * dt if steps else None, "kinetic_energy": ekin,
+           "kinetic_energy_over_E_pi": ekin / case["derived"]["dem"]["potential_energy"] if ekin is not None else None,
+           "at_rest": bool(ekin is not None and ekin < ke_fraction * case["derived"]["dem"]["potential_energy"]),
+           "overlap_relief": {"diameter_change": shrink, "over_d_p": shrink / case["dem"]["d_p"],
+                              "largest_overlaps_of_the_packing": worst}}
+    return _result(case_path, case, packing, c, run, timing, t0, out, nbins)
+
+
+def _result(case_path, case, packing, c, run, timing, t0, out, nbins):
+    """The result dictionary of a set of contacts c (contacts() or force_map()), written to
+    out/stiffness.json."""
     contact = secant_stiffnesses(c)
     mat = materials(case)
     result = {
@@ -411,13 +551,10 @@ def calibrate(case_path, out_dir, packing=None, driver=None, dt_fraction=0.04, t
         "material": {"youngs_modulus": case["dem"]["youngs_modulus"], "poisson": case["dem"]["poisson"],
                      "wall_youngs_modulus": case["dem"]["wall_youngs_modulus"],
                      "E_star_pp": mat["pp"]["E_star"], "E_star_pw": mat["pw"]["E_star"]},
-        "hertz_run": {"dt": dt, "steps": steps, "steps_frictionless": phases.get("frictionless"), "time": steps * dt if steps else None,
-                      "kinetic_energy": ekin, "kinetic_energy_over_E_pi":
-                      ekin / case["derived"]["dem"]["potential_energy"] if ekin is not None else None,
-                      "at_rest": bool(ekin is not None and ekin < ke_fraction *
-                                      case["derived"]["dem"]["potential_energy"])},
+        "method": run["method"],
+        "hertz_run": run,
         "aggregation": "force_weighted_mean = sum F_i k_i / sum F_i over the contacts (F_n for normal, |F_t| "
-                       "for tangential stiffness); k_i = F_n/delta_n, |F_t|/|xi| (secant)",
+                       "for tangential stiffness; force_map: F_n for both); k_i = F_n/delta_n, |F_t|/|xi| (secant)",
         "wall_contacts": c["pw_counts"],
         "contact": contact,
         "pfc_ball": pfc_ball(contact),
