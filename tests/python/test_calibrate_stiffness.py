@@ -56,24 +56,29 @@ dx = {D!r}
     return path
 
 
-def test_sphere_pair_gives_the_hertz_secant_stiffness(tmp_path):
-    case = write_case(tmp_path / "pair.toml", 1.0, 10 * D)
-    data = tmp_path / "pair.data"
-    R = D / 2
-    data.write_text(f"""LIGGGHTS data file
+def write_pair(path, z1, z2, types):
+    """A data file of two spheres of diameter D on the axis, centres at heights z1 and z2."""
+    path.write_text(f"""LIGGGHTS data file
 
 2 atoms
-1 atom types
+{types} atom types
 
 {-10 * D!r} {10 * D!r} xlo xhi
 {-10 * D!r} {10 * D!r} ylo yhi
-{-R!r} {10 * D!r} zlo zhi
+{-D / 2!r} {10 * D!r} zlo zhi
 
 Atoms
 
-1 1 {D!r} 2650 0 0 {R!r}
-2 1 {D!r} 2650 0 0 {3 * R!r}
+1 1 {D!r} 2650 0 0 {z1!r}
+2 1 {D!r} 2650 0 0 {z2!r}
 """)
+    return path
+
+
+def test_sphere_pair_gives_the_hertz_secant_stiffness(tmp_path):
+    case = write_case(tmp_path / "pair.toml", 1.0, 10 * D)
+    R = D / 2
+    data = write_pair(tmp_path / "pair.data", R, 3 * R, types=1)
     r = calibrate(str(case), str(tmp_path / "out"), packing=str(data), driver=DRIVER,
                   t_min=2e-4, ke_fraction=1e-20, log=lambda s: None)
     c = load_case(str(case))
@@ -160,21 +165,7 @@ def test_force_map_of_a_linear_pair_gives_the_hertz_secant(tmp_path):
     d_pair, d_base = m * g / dv["kn_contact"], 2 * m * g / dv["kn_wall_contact"]
     z1 = R - d_base
     z2 = z1 + 2 * R - d_pair
-    data = tmp_path / "pair.data"
-    data.write_text(f"""LIGGGHTS data file
-
-2 atoms
-2 atom types
-
-{-10 * D!r} {10 * D!r} xlo xhi
-{-10 * D!r} {10 * D!r} ylo yhi
-{-R!r} {10 * D!r} zlo zhi
-
-Atoms
-
-1 1 {D!r} 2650 0 0 {z1!r}
-2 1 {D!r} 2650 0 0 {z2!r}
-""")
+    data = write_pair(tmp_path / "pair.data", z1, z2, types=2)
     r = calibrate(str(case), str(tmp_path / "out"), packing=str(data), driver=DRIVER, method="force_map",
                   log=lambda s: None)
     E, nu = c["dem"]["youngs_modulus"], c["dem"]["poisson"]
