@@ -30,8 +30,12 @@ target_include_directories(collapse_liggghts_styles PUBLIC ${CMAKE_CURRENT_SOURC
 target_include_directories(collapse_liggghts_styles SYSTEM PUBLIC ${LIGGGHTS_INCLUDE_DIR})
 target_link_libraries(collapse_liggghts_styles PUBLIC collapse_contact ${LIGGGHTS_LIBRARY} MPI::MPI_CXX)
 # The pair loop is most of a run's time; built for this machine's CPU it
-# runs 17 % faster (paper a = 2 column: 132 -> 155 steps/s).
-target_compile_options(collapse_liggghts_styles PRIVATE -march=native)
+# runs faster (paper a = 2 column: 123-126 -> 139-155 steps/s with FMA
+# contraction). -ffp-contract=off: no fused multiply-add placed by the
+# compiler, so that the loop with the energy tallies and the loop without
+# them compute the same forces to the bit (dem.switches asserts that the
+# tallies change no trajectory; with contraction they differed by 7e-5 m).
+target_compile_options(collapse_liggghts_styles PRIVATE -march=native -ffp-contract=off)
 
 add_executable(liggghts-collapse src/driver_main.cpp src/collapse_run.cpp src/packing.cpp src/checkpoint.cpp
   src/engine.cpp)

@@ -36,8 +36,9 @@ target_include_directories(collapse_lammps_styles PUBLIC ${CMAKE_CURRENT_SOURCE_
 # GRANULAR/; not -Wall clean: system headers.
 target_include_directories(collapse_lammps_styles SYSTEM PUBLIC ${_src} ${_src}/GRANULAR)
 target_link_libraries(collapse_lammps_styles PUBLIC collapse_contact LAMMPS::lammps MPI::MPI_CXX)
-# As the LIGGGHTS styles: the pair loop built for this machine's CPU.
-target_compile_options(collapse_lammps_styles PRIVATE -march=native)
+# As the LIGGGHTS styles: the pair loop built for this machine's CPU, no
+# fused multiply-add contraction.
+target_compile_options(collapse_lammps_styles PRIVATE -march=native -ffp-contract=off)
 
 add_executable(lammps-collapse ../src/driver_main.cpp ../src/collapse_run.cpp ../src/packing.cpp
   ../src/checkpoint.cpp ../src/engine.cpp)
