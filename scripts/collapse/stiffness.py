@@ -6,9 +6,9 @@ The case's column (the project's packing) is run at rest under gravity with
 stock LIGGGHTS Hertz-Mindlin contacts (``model hertz tangential history``,
 pair and walls) and the grains' elastic constants (case keys
 ``dem.youngs_modulus``, ``dem.poisson``, ``dem.wall_youngs_modulus``), until
-the kinetic energy has died away (the grains first shrunk by the packing's
-largest overlap, relieve_overlaps, when the packing was made with softer
-springs). Then every contact's secant stiffness is
+the kinetic energy has died away (method hertz_run; force_map maps the
+linear packing's own contact forces through Hertz-Mindlin theory instead,
+see force_map). Then every contact's secant stiffness is
 measured from the engine's own forces and displacements:
 
 - normal: k_n = F_n / delta_n (the overlap);
@@ -163,33 +163,47 @@ def _atoms_section(lines):
     return start, end
 
 
-def relieve_overlaps(data, r_i):
-    """Shrink every grain of a data file (atom_style sphere: id type diameter density x y z ...) by the
-    same amount, so that no grain overlaps another grain, the base z = 0 or the cylinder r_i; the mass is
-    kept (density x (d/d')^3). Returns the diameter change (m, 0 when nothing overlaps) and the largest
-    overlaps found.
-
-    Why: a packing made with softened linear springs carries the column's weight on overlaps
-    F/k_soft, 1000 times larger than Hertz's at Table 1 / 1000. Hertz contacts at those overlaps would
-    push with thousands of grain weights and store several E_pi of elastic energy: the column would
-    burst instead of relaxing. Shrunk by the largest overlap (a few 1e-4 d_p in the paper columns:
-    a Hertz stiffness changes by half that fraction, sqrt(R)), the grains touch or nearly touch and
-    settle onto Hertz overlaps under their own weight, from the same arrangement."""
-    from scipy.spatial import cKDTree
-
+def _read_atoms(data):
+    """The data file's lines, the Atoms rows' line range (a, b), the rows split, their diameters and
+    positions (n, 3) (atom_style sphere: id type diameter density x y z ...)."""
     lines = Path(data).read_text().split("\n")
     a, b = _atoms_section(lines)
     rows = [l.split() for l in lines[a:b]]
     d = np.array([float(r[2]) for r in rows])
     x = np.array([[float(r[4]), float(r[5]), float(r[6])] for r in rows])
+    return lines, (a, b), rows, d, x
+
+
+def _overlaps(d, x, r_i):
+    """Every overlap of spheres (diameters d, centres x) with each other, the base z = 0 and the
+    cylinder r_i: the touching pairs' overlaps and mid-heights, and the per-sphere base and cylinder
+    overlaps (positive where they touch)."""
+    from scipy.spatial import cKDTree
+
     R = 0.5 * d
-    pairs = cKDTree(x).query_pairs(2 * R.max() * (1 + 1e-9), output_type="ndarray")
-    dpp = (R[pairs[:, 0]] + R[pairs[:, 1]] - np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1)
-           if len(pairs) else np.zeros(1))
-    d_base = R - x[:, 2]
-    d_cyl = R - (r_i - np.hypot(x[:, 0], x[:, 1]))
-    worst = {"particle_particle": float(max(0.0, dpp.max())), "base": float(max(0.0, d_base.max())),
-             "cylinder": float(max(0.0, d_cyl.max()))}
+    pairs = cKDTree(x).query_pairs(2 * R.max() * (1 + 1e-9), output_type="ndarray").reshape(-1, 2)
+    i, j = pairs[:, 0], pairs[:, 1]
+    pp = R[i] + R[j] - np.linalg.norm(x[i] - x[j], axis=1)
+    touch = pp > 0
+    return dict(pp=pp[touch], pp_z=0.5 * (x[i, 2] + x[j, 2])[touch], base=R - x[:, 2],
+                cylinder=R - (r_i - np.hypot(x[:, 0], x[:, 1])))
+
+
+def relieve_overlaps(data, r_i):
+    """Shrink every grain of a data file by the same amount, so that no grain overlaps another grain,
+    the base z = 0 or the cylinder r_i; the mass is kept (density x (d/d')^3). Returns the diameter
+    change (m, 0 when nothing overlaps) and the largest overlaps found.
+
+    Why: a packing made with softened linear springs carries the column's weight on overlaps
+    F/k_soft, 1000 times larger than Hertz's at Table 1 / 1000. Hertz contacts at those overlaps would
+    push with thousands of grain weights and store several E_pi of elastic energy: the column would
+    burst instead of relaxing. Shrunk by the largest overlap (0.013 d_p on the paper a = 0.55 column),
+    the grains stand apart and settle onto Hertz overlaps under their own weight, from the same
+    arrangement; slowly under the background damping (README)."""
+    lines, (a, _b), rows, d, x = _read_atoms(data)
+    ov = _overlaps(d, x, r_i)
+    worst = {"particle_particle": float(max(0.0, ov["pp"].max(initial=0.0))),
+             "base": float(max(0.0, ov["base"].max())), "cylinder": float(max(0.0, ov["cylinder"].max()))}
     # a pair overlap falls by the diameter change, a wall overlap by half of it
     shrink = max(worst["particle_particle"], 2 * worst["base"], 2 * worst["cylinder"])
     if shrink > 0:
@@ -202,48 +216,30 @@ def relieve_overlaps(data, r_i):
     return shrink, worst
 
 
-def read_grains(data):
-    """Diameters and positions (n, 3) of the Atoms rows of a data file (atom_style sphere)."""
-    lines = Path(data).read_text().split("\n")
-    a, b = _atoms_section(lines)
-    rows = [l.split() for l in lines[a:b]]
-    return (np.array([float(r[2]) for r in rows]),
-            np.array([[float(r[4]), float(r[5]), float(r[6])] for r in rows]))
-
-
 def force_map(case, data):
     """The hybrid stiffness without a Hertz run: every contact of the case's own linear packing at rest
     (data: its data file) keeps its normal force F = k delta (kn_contact, kn_wall_contact of the case:
     the packing must have been made with them), and gets the Hertz secant stiffness F/delta_H(F) and
     Mindlin's tangential stiffness 8 G* sqrt(R* delta_H(F)) of the grain material under that force.
     The assumption: the force network of a static packing under its weight is set by the geometry and
-    the weight, not by the contact law (exact for rigid grains; the overlaps are 1e-4 to 1e-2 d_p
-    either way). Returns contacts() -like arrays with delta = delta_H and the tangential pair (Ft, xi)
-    = (F, F / k_t), so that secant_stiffnesses() aggregates k_t weighted by the normal force."""
-    from scipy.spatial import cKDTree
-
-    d, x = read_grains(data)
-    R = 0.5 * d
-    dv, r_i = case["derived"]["dem"], case["geometry"]["r_i"]
+    the weight, not by the contact law (exact for rigid grains). Returns contacts() -like arrays with
+    delta = delta_H and the tangential pair (Ft, xi) = (F, F / k_t), so that secant_stiffnesses()
+    aggregates k_t weighted by the normal force."""
+    _lines, _ab, _rows, d, x = _read_atoms(data)
+    dv = case["derived"]["dem"]
     mat = materials(case)
-    pairs = cKDTree(x).query_pairs(2 * R.max() * (1 + 1e-9), output_type="ndarray")
-    gap = np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1) if len(pairs) else np.zeros(0)
-    overlap = (R[pairs[:, 0]] + R[pairs[:, 1]] - gap) if len(pairs) else np.zeros(0)
-    z = 0.5 * (x[pairs[:, 0], 2] + x[pairs[:, 1], 2]) if len(pairs) else np.zeros(0)
-    touch = overlap > 0
-    sets = {"pp": (dv["kn_contact"], overlap[touch], z[touch], mat["pp"])}
-    rho = np.hypot(x[:, 0], x[:, 1])
-    ov_cyl, ov_base = R - (r_i - rho), R - x[:, 2]
-    wall_overlap = np.concatenate([ov_cyl[ov_cyl > 0], ov_base[ov_base > 0]])
-    wall_z = np.concatenate([x[ov_cyl > 0, 2], x[ov_base > 0, 2]])
-    sets["pw"] = (dv["kn_wall_contact"], wall_overlap, wall_z, mat["pw"])
+    ov = _overlaps(d, x, case["geometry"]["r_i"])
+    cyl, base = ov["cylinder"] > 0, ov["base"] > 0
+    sets = {"pp": (dv["kn_contact"], ov["pp"], ov["pp_z"], mat["pp"]),
+            "pw": (dv["kn_wall_contact"], np.concatenate([ov["cylinder"][cyl], ov["base"][base]]),
+                   np.concatenate([x[cyl, 2], x[base, 2]]), mat["pw"])}
     out = {}
-    for kind, (k_lin, ov, zz, m) in sets.items():
-        F = k_lin * ov
-        dH = np.array([hertz_overlap(f, m["E_star"], m["R_star"]) for f in F])
+    for kind, (k_lin, overlap, z, m) in sets.items():
+        F = k_lin * overlap
+        dH = hertz_overlap(F, m["E_star"], m["R_star"])
         kt = 8.0 * m["G_star"] * np.sqrt(m["R_star"] * dH)
-        out[kind] = dict(Fn=F, delta=dH, Ft=F, xi=F / kt if len(F) else F, z=zz)
-    out["pw_counts"] = {"cylinder": int(np.sum(ov_cyl > 0)), "base": int(np.sum(ov_base > 0))}
+        out[kind] = dict(Fn=F, delta=dH, Ft=F, xi=F / kt, z=z)
+    out["pw_counts"] = {"cylinder": int(np.sum(cyl)), "base": int(np.sum(base))}
     return out
 
 
