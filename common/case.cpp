@@ -611,17 +611,22 @@ void resolve_dem(Flat& f, Case& c, const ErrAt& err_at) {
   f["dem.wall_youngs_modulus"] = Entry{d.wall_youngs_modulus, "(derived)", 0};
   // The contact springs: PFC3D's linear model puts a ball's stiffness and
   // the other body's in series at each contact (two equal balls: k/2).
+  // dem.stiffness_scale then softens every spring alike (a lever for speed:
+  // t_c and the step grow as 1/sqrt(scale)); kn ... ks_wall stay the
+  // material's, and pfc_auto below is taken of them.
+  d.stiffness_scale = num(f, "dem.stiffness_scale");
+  const double s = d.stiffness_scale;
   if (d.stiffness_convention == StiffnessConvention::pfc_ball) {
     const auto series = [](double a, double b) { return a * b / (a + b); };
-    d.kn_contact = series(d.kn, d.kn);
-    d.ks_contact = series(d.ks, d.ks);
-    d.kn_wall_contact = series(d.kn, d.kn_wall);
-    d.ks_wall_contact = series(d.ks, d.ks_wall);
+    d.kn_contact = s * series(d.kn, d.kn);
+    d.ks_contact = s * series(d.ks, d.ks);
+    d.kn_wall_contact = s * series(d.kn, d.kn_wall);
+    d.ks_wall_contact = s * series(d.ks, d.ks_wall);
   } else {
-    d.kn_contact = d.kn;
-    d.ks_contact = d.ks;
-    d.kn_wall_contact = d.kn_wall;
-    d.ks_wall_contact = d.ks_wall;
+    d.kn_contact = s * d.kn;
+    d.ks_contact = s * d.ks;
+    d.kn_wall_contact = s * d.kn_wall;
+    d.ks_wall_contact = s * d.ks_wall;
   }
   d.rotational_resistance = num(f, "dem.rotational_resistance");
   d.porosity = num(f, "dem.porosity");
@@ -653,7 +658,9 @@ void resolve_dem(Flat& f, Case& c, const ErrAt& err_at) {
     d.dt = d.dt_fraction * tc;
   }
   f["dem.dt"] = Entry{d.dt, "(derived)", 0};
-  // the rotational resistance's reference step (stiffest of pair and wall contacts)
+  // the rotational resistance's reference step (stiffest of pair and wall
+  // contacts), of the material's stiffnesses: stiffness_scale does not
+  // change it, so that softening the springs changes the contacts only
   d.pfc_auto_dt = pfc_auto_timestep(d.mass, d.radius, std::max(d.kn, d.kn_wall), std::max(d.ks, d.ks_wall));
   {
     const Value& ref = f.at("dem.rotational_resistance_dt_ref").value;
@@ -852,6 +859,7 @@ std::vector<std::pair<std::string, Value>> resolved_keys(const Case& c) {
       {"dem.ks_wall", d.ks_wall},
       {"dem.stiffness_convention",
        std::string(d.stiffness_convention == StiffnessConvention::pfc_ball ? "pfc_ball" : "contact")},
+      {"dem.stiffness_scale", d.stiffness_scale},
       {"dem.youngs_modulus", d.youngs_modulus},
       {"dem.wall_youngs_modulus", d.wall_youngs_modulus},
       {"dem.rotational_resistance", d.rotational_resistance},

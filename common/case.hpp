@@ -75,6 +75,7 @@ struct DemParams {
   double restitution = 0.75, wall_restitution = 0.75;
   double kn = 0, ks = 0, kn_wall = 0, ks_wall = 0;
   StiffnessConvention stiffness_convention = StiffnessConvention::contact;
+  double stiffness_scale = 1;  // the contact springs run the stiffnesses times this (a lever for speed)
   double youngs_modulus = 9.45e10, wall_youngs_modulus = 9.45e10;  // Pa (Hertz-Mindlin calibration only)
   double rotational_resistance = 0.95, porosity = 0.42;
   double packing_friction_guess = 0.0;  // first try of the porosity search
@@ -89,7 +90,8 @@ struct DemParams {
   double inertia = 0;        // 2/5 m r^2
   double mu = 0;             // tan(friction_angle) (the walls': wall.mu)
   // the stiffnesses of the contact springs both engines run (N/m): the given
-  // values (contact), or ball and wall stiffnesses in series (pfc_ball)
+  // values (contact), or ball and wall stiffnesses in series (pfc_ball),
+  // times stiffness_scale
   double kn_contact = 0, ks_contact = 0, kn_wall_contact = 0, ks_wall_contact = 0;
   double gamma_n = 0;        // normal damping coefficient (N s/m), pair, m_eff = m/2
   double gamma_n_wall = 0;   // same against a wall, m_eff = m

@@ -94,6 +94,9 @@ Vars case_variables(const Case& c, const Layout& g, const std::string& out_dir, 
   const long n = p.n_particles;
   const double wall_speed = g.wall_speed, box_r = g.box_r, box_zhi = g.box_zhi;
   const double ins_r = g.ins_r, ins_zlo = g.ins_zlo, ins_zhi = g.ins_zhi;
+  // the neighbour skin: a tenth of a grain; the lists hold pairs closer
+  // than d + skin and are rebuilt when a grain has moved skin/2
+  const double skin = 0.1 * d;
   Vars vars = {
       {"scripts", scripts_dir},
       {"packfile", out_dir + "/packing.restart"},
@@ -131,13 +134,13 @@ Vars case_variables(const Case& c, const Layout& g, const std::string& out_dir, 
                             ? std::string("step")
                             : fmt(p.rotational_resistance_dt_ref)},
       {"tallies", p.tallies ? "on" : "off"},
-      {"skin", fmt(0.1 * d)},
+      {"skin", fmt(skin)},
       // the neighbour bins: the full cutoff (d + skin), not the engines'
       // default of half of it. The box is 7 r_i wide for the runout and
       // mostly empty; with half-cutoff bins the stencil walks 125 bins per
       // grain, with full-cutoff bins 27. Measured on the paper a = 2 column
       // (38 923 grains, first 0.03 s of the collapse): 114 -> 132-139 steps/s.
-      {"binsize", fmt(1.1 * d)},
+      {"binsize", fmt(d + skin)},
       {"box_r", fmt(box_r)},
       {"box_zhi", fmt(box_zhi)},
       {"ins_r", fmt(ins_r)},

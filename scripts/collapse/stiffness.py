@@ -557,6 +557,7 @@ def _result(case_path, case, packing, c, run, timing, t0, out, nbins):
         "table": {"contact": {k: (contact[k]["force_weighted_mean"] if contact[k] else None)
                               for k in ("kn", "ks", "kn_wall", "ks_wall")}},
         "case_values": {"stiffness_convention": case["dem"]["stiffness_convention"],
+                        "stiffness_scale": case["dem"]["stiffness_scale"],
                         **{k: case["dem"][k] for k in ("kn", "ks", "kn_wall", "ks_wall")}},
         "height_profile_pp": height_profile(c, nbins),
     }
@@ -575,8 +576,10 @@ def table_text(result):
     def f(v):
         return "-" if v is None else f"{v:,.0f}".replace(",", " ")
 
+    scale = cv.get("stiffness_scale", 1)
     lines = [f"{'':10s} {'contact':>10s} {'pfc_ball':>10s} {'case':>10s}   (N/m; case convention: "
-             f"{cv['stiffness_convention']})"]
+             f"{cv['stiffness_convention']}" + (f"; its springs run the case's values x {scale:g}" if scale != 1 else "")
+             + ")"]
     for k in ("kn", "ks", "kn_wall", "ks_wall"):
         lines.append(f"{k:10s} {f(t['contact'][k]):>10s} {f(t['pfc_ball'][k]):>10s} {f(cv[k]):>10s}")
     return "\n".join(lines)

@@ -180,3 +180,55 @@ TEST(CaseReader, StiffnessConvention) {
   EXPECT_DOUBLE_EQ(d.dem.kn_contact, 8500.0);
   EXPECT_DOUBLE_EQ(c.dem.wall_youngs_modulus, c.dem.youngs_modulus);
 }
+
+// dem.stiffness_scale: every contact spring (after the convention) times the
+// scale, the contact time and step as 1/sqrt(scale), the rotational
+// resistance's pfc_auto reference step of the unscaled material; the paper
+// cases' Table 1 x 1e-3 is the same case as the explicit Table 1 / 1000
+// springs with the Table 1 reference step; a scale <= 0 is refused.
+TEST(CaseReader, StiffnessScale) {
+  const fs::path dir = fs::temp_directory_path() / "collapse_stiffness_scale_test";
+  fs::create_directories(dir);
+  auto with = [&](const std::string& extra) {
+    fs::path p = dir / "case.toml";
+    std::ofstream(p) << "include = \"" << (kSource / "cases/paper_strict/a1.0.toml").string() << "\"\n[dem]\n"
+                     << extra;
+    return load_case(p.string());
+  };
+  auto one = with("");
+  EXPECT_DOUBLE_EQ(one.dem.stiffness_scale, 1.0);
+  auto s = with("stiffness_scale = 0.01\n");
+  EXPECT_DOUBLE_EQ(s.dem.kn_contact, 170.0);
+  EXPECT_DOUBLE_EQ(s.dem.ks_contact, 140.0);
+  EXPECT_DOUBLE_EQ(s.dem.kn_wall_contact, 150.0);
+  EXPECT_DOUBLE_EQ(s.dem.ks_wall_contact, 125.0);
+  EXPECT_NEAR(s.dem.contact_time / one.dem.contact_time, 10.0, 1e-12);
+  EXPECT_DOUBLE_EQ(s.dem.kn, 17000.0);
+  EXPECT_DOUBLE_EQ(s.dem.pfc_auto_dt, one.dem.pfc_auto_dt);
+  EXPECT_DOUBLE_EQ(s.dem.rotational_resistance_dt_ref, one.dem.rotational_resistance_dt_ref);
+  // with the convention: the series springs, then the scale
+  auto b = with("stiffness_scale = 0.01\nstiffness_convention = \"pfc_ball\"\n");
+  EXPECT_DOUBLE_EQ(b.dem.kn_contact, 85.0);
+  EXPECT_DOUBLE_EQ(b.dem.kn_wall_contact, 0.01 * 17000.0 * 15000.0 / 32000.0);
+  // the same springs given directly: the same contacts, but pfc_auto follows them
+  auto direct = with("kn = 170.0\nks = 140.0\nkn_wall = 150.0\nks_wall = 125.0\n");
+  EXPECT_DOUBLE_EQ(direct.dem.kn_contact, s.dem.kn_contact);
+  EXPECT_DOUBLE_EQ(direct.dem.dt, s.dem.dt);
+  EXPECT_NEAR(direct.dem.pfc_auto_dt / s.dem.pfc_auto_dt, 10.0, 1e-12);
+  auto stored = collapse::load_case_text(s.resolved_toml(), "stored");
+  EXPECT_DOUBLE_EQ(stored.dem.stiffness_scale, 0.01);
+  EXPECT_DOUBLE_EQ(stored.dem.kn_contact, 170.0);
+  auto paper = load_case((kSource / "cases/paper/a1.0.toml").string());
+  auto strict = load_case((kSource / "cases/paper_strict/a1.0.toml").string());
+  EXPECT_DOUBLE_EQ(paper.dem.kn_contact, 17.0);
+  EXPECT_DOUBLE_EQ(paper.dem.rotational_resistance_dt_ref, strict.dem.rotational_resistance_dt_ref);
+  for (const char* bad : {"stiffness_scale = 0.0\n", "stiffness_scale = -0.01\n", "stiffness_scale = \"soft\"\n"}) {
+    try {
+      with(bad);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const CaseError& e) {
+      EXPECT_NE(std::string(e.what()).find("dem.stiffness_scale"), std::string::npos) << e.what();
+    }
+  }
+  fs::remove_all(dir);
+}

@@ -60,13 +60,17 @@ def test_paper_counts_match_the_seed():
 
 
 def test_paper_rotational_resistance_keeps_the_strict_rate():
-    """cases/paper softens the contacts but keeps the rotational resistance's
-    reference step of the Table 1 material: the pfc_auto step of
-    cases/paper_strict, in seconds."""
+    """cases/paper softens the contact springs (dem.stiffness_scale) but keeps
+    Table 1 and with it the rotational resistance's reference step of the
+    Table 1 material: the pfc_auto step of cases/paper_strict."""
     for a in ("0.55", "1.0", "2.0"):
         fast = load_case(SOURCE / f"cases/paper/a{a}.toml")
         strict = load_case(SOURCE / f"cases/paper_strict/a{a}.toml")
-        assert fast["dem"]["rotational_resistance_dt_ref"] == strict["derived"]["dem"]["pfc_auto_dt"]
+        assert fast["dem"]["stiffness_scale"] == 1e-3 and strict["dem"]["stiffness_scale"] == 1
+        for k in ("kn", "ks", "kn_wall", "ks_wall"):
+            assert fast["dem"][k] == strict["dem"][k]
+            assert fast["derived"]["dem"][f"{k}_contact"] == pytest.approx(strict["dem"][k] / 1000, rel=1e-15)
+        assert fast["dem"]["rotational_resistance_dt_ref"] == "pfc_auto"
         assert fast["derived"]["dem"]["rotational_resistance_dt_ref"] == strict["derived"]["dem"]["rotational_resistance_dt_ref"]
 
 
@@ -115,11 +119,13 @@ def damped_contact(meff, k, gamma):
 @pytest.mark.parametrize("case", ["paper/a0.55.toml", "demo/a2.0.toml"])
 def test_contact_time_and_damping_from_the_oscillator(case):
     """gamma_n and t_c of the resolved case reproduce, on the damped
-    oscillator integrated here, the case's restitution and contact time."""
+    oscillator of the contact springs (derived kn_contact: stiffness_scale
+    and the convention applied) integrated here, the case's restitution and
+    contact time."""
     c = load_case(SOURCE / "cases" / case)
     dem, d = c["dem"], c["derived"]["dem"]
-    for meff, k, gamma, e, tc in ((0.5 * d["mass"], dem["kn"], d["gamma_n"], dem["restitution"], d["contact_time"]),
-                                  (d["mass"], dem["kn_wall"], d["gamma_n_wall"], dem["wall_restitution"],
+    for meff, k, gamma, e, tc in ((0.5 * d["mass"], d["kn_contact"], d["gamma_n"], dem["restitution"], d["contact_time"]),
+                                  (d["mass"], d["kn_wall_contact"], d["gamma_n_wall"], dem["wall_restitution"],
                                    d["contact_time_wall"])):
         t, ratio = damped_contact(meff, k, gamma)
         assert t == pytest.approx(tc, rel=1e-6)
