@@ -1,0 +1,56 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""scripts/convergence's lever table: the DEM noise floor is the scatter of
+the seed ladder, and a lever's change is marked unresolved ("~") exactly
+when it is below 2 sqrt(2) sigma (the scatter of a difference of two runs)."""
+import importlib.machinery
+import importlib.util
+import math
+
+import pytest
+
+from conftest import SOURCE_DIR
+from collapse.case import load_case
+
+
+def _convergence():
+    loader = importlib.machinery.SourceFileLoader("convergence", str(SOURCE_DIR / "scripts" / "convergence"))
+    spec = importlib.util.spec_from_loader("convergence", loader)
+    mod = importlib.util.module_from_spec(spec)
+    loader.exec_module(mod)
+    return mod
+
+
+def _row(lever, value, reference, steps, dE, **other):
+    r = {"solver": "dem", "lever": lever, "value": value, "reference": reference, "steps": steps,
+         "hf_over_hi": 1.0, "hf_over_h0": 1.0, "rf_over_ri": 1.3, "dE_over_Epi": dE, "Ef_over_Ed": 0.6}
+    r.update(other)
+    return r
+
+
+def test_noise_floor_and_marks():
+    conv = _convergence()
+    case = load_case(SOURCE_DIR / "cases" / "paper" / "a0.55.toml")
+    lad = conv.ladders(case, False, "paper")
+    lad = {"dem": {k: lad["dem"][k] for k in ("seed", "dt_fraction")}}
+    seeds = [0.29, 0.30, 0.31]          # mean 0.30, sample sigma 0.01: 3.33 %
+    rows = [_row("seed", 12345 + k, k == 0, 1000, v) for k, v in enumerate(seeds)]
+    sigma = 0.01 / 0.30
+    threshold = 2 * math.sqrt(2) * sigma   # 9.43 %
+    # reference t_c/20 at 0.30: t_c/10 changes dE by +5 % (below) and a third rung by -12 % (above)
+    rows += [_row("dt_fraction", 0.05, True, 2000, 0.30), _row("dt_fraction", 0.1, False, 1000, 0.315),
+             _row("dt_fraction", 0.02, False, 5000, 0.264)]
+    nf = conv.noise_floor(rows)
+    assert nf["n"] == 3
+    assert nf["dE_over_Epi"] == pytest.approx(sigma, rel=1e-12)
+    assert nf["rf_over_ri"] == 0.0
+    text = conv.lever_table(rows, case, lad)
+    line = {l.split("|")[3].strip(): l for l in text.splitlines() if l.startswith("| DEM | dt_fraction")}
+    assert "0.1 (case)" in line and "0.05 (ref)" in line
+    assert "+5.0 % ~" in line["0.1 (case)"] and 0.05 < threshold
+    assert "-12.0 %" in line["0.02"] and "-12.0 % ~" not in line["0.02"] and 0.12 > threshold
+    # cost: steps over the case's rung
+    assert line["0.05 (ref)"].split("|")[4].strip() == "2.00"
+    assert "DEM noise floor, 3 packings" in text
+    # with two seeds there is no noise floor and nothing is marked
+    two = [r for r in rows if not (r["lever"] == "seed" and r["value"] == 12347)]
+    assert conv.noise_floor(two) is None and "~" not in conv.lever_table(two, case, lad)
