@@ -1,16 +1,27 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""A column collapse run to t = 0.5 s (past the wall's release) on 2 MPI processes against 1: same final
-potential energy (the deposit's mean height, what dE/E_pi measures), runout
-and total dissipation (friction + damping + rotational resistance, at the
-end) within 2%, same particle count, energy budget closed on both (within 1%
-of E_pi). The packing is made once (np 1) and reused.
+"""A column collapse run to t = 0.5 s (past the wall's release) on 2 MPI
+processes against 1: same final potential energy (the deposit's mean
+height, what dE/E_pi measures), runout (r_99, the radius holding 99 % of
+the mass) and total dissipation (friction + damping + rotational
+resistance, at the end), same particle count, energy budget closed on
+both (within 1 % of E_pi). The packing is made once (np 1) and reused.
 
 The two runs are the same physics with a different summation order, so
-their trajectories part by round-off growth (granular flow is chaotic):
-a quantity of one grain cannot be compared. The centre height h_f is the
-second-highest grain top of one column: measured 4.47 and 4.38 mm (0.1 d_p
-apart) on this case, and the ring-averaged height within r_i / 2 differs by
-4 %, while runout and dissipation agree within 0.3 and 0.7 %."""
+their trajectories part by round-off growth (granular flow is chaotic): a
+quantity of one grain cannot be compared, and the deposits are two
+realisations of one flow. Each build gives one pair, reproducible, so a
+tolerance must hold for the scatter of realisations, not for one pair.
+Measured 2026-12-16 on this case, three packings (seeds 12345-12347), each
+collapsed on 1, 2 and 3 processes, with LIGGGHTS and with LAMMPS (18 runs,
+12 degrees of freedom), the pooled scatter within a packing: sigma 0.58 %
+on E_pf, 0.57 % on the dissipation, 0.48 % on r_99, 1.13 % on the
+threshold runout r_f (a few grains at r_i/d_p = 4; not compared here).
+The tolerances are three sigma of a difference of two runs, 3 sqrt(2)
+sigma: 2.5 % on E_pf and the dissipation, 2.0 % on r_99. (With the
+earlier 2 % on the threshold runout, 1.3 sigma of a difference, about one
+build in five would fail without a bug; one did, at 2.2 %.) The centre
+height h_f is the second-highest grain top of one column: measured 4.47
+and 4.38 mm (0.1 d_p apart) on this case."""
 import os
 import shutil
 import subprocess
@@ -44,15 +55,16 @@ for np_ in (1, 2):
     with h5py.File(os.path.join(out, "dem.h5")) as f:
         s = f["series"]
         m = run_metrics(os.path.join(out, "dem.h5"), with_history=False)
-        res[np_] = dict(settled=f.attrs["settled"], E_pf=m["E_pf"], r_f=m["r_f"], n=int(f.attrs["particles"]),
+        res[np_] = dict(settled=f.attrs["settled"], E_pf=m["E_pf"], r_99=m["r_99"], n=int(f.attrs["particles"]),
                         budget=s["energy_balance"][:], ep0=s["potential_energy"][0],
                         E_d=float(s["dissipated_friction"][-1] + s["dissipated_damping"][-1]
                                   + s["dissipated_rotational_resistance"][-1]))
 fails = []
 T.check("particles np2 = np1", res[2]["n"], res[1]["n"], 0.0, fails)
-T.check("final potential energy np2 vs np1", res[2]["E_pf"], res[1]["E_pf"], 0.02, fails)
-T.check("runout np2 vs np1", res[2]["r_f"], res[1]["r_f"], 0.02, fails)
-T.check("total dissipation np2 vs np1", res[2]["E_d"], res[1]["E_d"], 0.02, fails)
+# 3 sqrt(2) sigma of the measured scatter of realisations (docstring)
+T.check("final potential energy np2 vs np1", res[2]["E_pf"], res[1]["E_pf"], 0.025, fails)
+T.check("runout r_99 np2 vs np1", res[2]["r_99"], res[1]["r_99"], 0.020, fails)
+T.check("total dissipation np2 vs np1", res[2]["E_d"], res[1]["E_d"], 0.025, fails)
 for k in (1, 2):
     b = res[k]["budget"]
     T.check_le("np%d: budget drift / E_p(0)" % k, float(np.max(np.abs(b - b[0]))) / res[k]["ep0"], 0.01, fails)
