@@ -1,14 +1,26 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 //
-// One step of rotational resistance over the particles, independent of
-// LIGGGHTS/LAMMPS (the factors: rotational_resistance.hpp). It runs at the
-// end of the step, on the integrator's omega, which holds this step's
-// torque impulse T dt / I (I = 2/5 m r^2, solid spheres):
+// Rotational resistance over the particles, independent of LIGGGHTS/LAMMPS
+// (the factors: rotational_resistance.hpp).
 //
-//   - per step (the seed's rule, exact = false): omega *= f;
-//   - as a rate (exact = true): omega = f (omega - T dt/I) + g T dt/I, the
-//     exact solution of the viscous torque over the step for a torque
-//     constant within it (the end-of-step torque stands for the step's).
+//   - per step (the seed's rule): omega *= f once, at the end of the step;
+//   - as a rate: after each of the velocity-Verlet integrator's two half
+//     kicks, on the omega that holds that half kick's torque impulse
+//     T dt/(2I) (I = 2/5 m r^2, solid spheres),
+//
+//         omega = h (omega - T dt/(2I)) + g(h) T dt/(2I),  h = f^(1/2),
+//
+//     the exact solution of the viscous torque over the half step for the
+//     torque of the kick (rotational_resistance_impulse_factor). The two
+//     halves make a symmetric splitting: over a whole step a free spin
+//     decays by h h = f, and under a steady torque T the grain turns at
+//     T/(I lambda) at the start, the middle and the end of the step. The
+//     middle matters: it is the omega the contact forces of the step see.
+//     With the whole step damped at its end only, the half kick before the
+//     forces is undamped and a steady spin reaches the forces as
+//     (1 + lambda dt/2) T/(I lambda): twice the rate at lambda dt = 2, the
+//     paper cases' t_c/10 (the reference step 38 times shorter than the
+//     step), a bias of first order in the step.
 //
 // The rotational kinetic energy removed, sum I (|omega_before|^2 -
 // |omega_after|^2) / 2, is returned for the tally: whatever the pass does
@@ -43,11 +55,20 @@ double rotational_resistance_loop(int n, double** omega, double** torque, const 
   return removed;
 }
 
-inline double rotational_resistance_pass(int n, double** omega, double** torque, const double* radius,
-                                         const double* rmass, const int* mask, int groupbit, double f,
-                                         double dt, bool exact) {
-  return exact ? rotational_resistance_loop<true>(n, omega, torque, radius, rmass, mask, groupbit, f, dt)
-               : rotational_resistance_loop<false>(n, omega, torque, radius, rmass, mask, groupbit, f, dt);
+// The seed's rule: omega *= f (f = FACTOR), once per step, at its end.
+inline double rotational_resistance_per_step_pass(int n, double** omega, const double* radius,
+                                                  const double* rmass, const int* mask, int groupbit,
+                                                  double f) {
+  return rotational_resistance_loop<false>(n, omega, nullptr, radius, rmass, mask, groupbit, f, 0.0);
+}
+
+// The rate form, one half: after a half kick of the step dt, with
+// h = FACTOR^(dt / (2 dt_ref)) (call after each of the two half kicks).
+inline double rotational_resistance_half_pass(int n, double** omega, double** torque, const double* radius,
+                                              const double* rmass, const int* mask, int groupbit,
+                                              double factor, double dt, double dt_ref) {
+  const double h = rotational_resistance_step_factor(factor, 0.5 * dt, dt_ref);
+  return rotational_resistance_loop<true>(n, omega, torque, radius, rmass, mask, groupbit, h, 0.5 * dt);
 }
 
 }  // namespace contact

@@ -5,10 +5,11 @@
 //
 //   fix ID group rotational/resistance FACTOR [dt_ref DT|step]
 //
-// omega *= f = FACTOR^(dt/DT) once per step at end_of_step (after the
-// integrator's final half kick); `dt_ref step` (default): DT = dt, FACTOR
-// every step. Global scalar: the cumulative rotational kinetic energy
-// removed, MPI-summed (extensive); zero when the fix is created.
+// With `dt_ref DT`: a viscous torque, FACTOR per reference step DT, exact
+// over each half step after each half kick (post_integrate, end_of_step);
+// `dt_ref step` (default): omega *= FACTOR once per step at end_of_step.
+// Global scalar: the cumulative rotational kinetic energy removed,
+// MPI-summed (extensive); zero when the fix is created.
 #pragma once
 
 #include "fix.h"
@@ -20,10 +21,12 @@ class FixRotationalResistance : public Fix {
   FixRotationalResistance(LAMMPS* lmp, int narg, char** arg);
   int setmask() override;
   void init() override;
+  void post_integrate() override;
   void end_of_step() override;
   double compute_scalar() override;
 
  private:
+  void half_pass();
   double factor_ = 1;
   double dt_ref_ = 0;         // s; 0: the run's own step
   double removed_local_ = 0;  // this process, cumulative

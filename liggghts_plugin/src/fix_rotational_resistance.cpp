@@ -36,7 +36,12 @@ FixRotationalResistance::FixRotationalResistance(LAMMPS* lmp, int narg, char** a
   time_depend = 1;
 }
 
-int FixRotationalResistance::setmask() { return FixConst::END_OF_STEP; }
+// The rate form acts after both half kicks (post_integrate: the first,
+// before the step's forces; end_of_step: the second); the seed's per-step
+// rule once, at the end.
+int FixRotationalResistance::setmask() {
+  return dt_ref_ > 0 ? (FixConst::POST_INTEGRATE | FixConst::END_OF_STEP) : FixConst::END_OF_STEP;
+}
 
 void FixRotationalResistance::init() {
   if (!atom->sphere_flag) error->all(FLERR, "fix rotational/resistance requires atom style sphere");
@@ -44,12 +49,23 @@ void FixRotationalResistance::init() {
 
 void FixRotationalResistance::end_of_step() {
   using namespace collapse::contact;
-  const double f = rotational_resistance_step_factor(factor_, update->dt, dt_ref_);
-  // per step (dt_ref "step"): the seed's multiplication; as a rate: the
-  // exact viscous torque over the step
-  removed_local_ += rotational_resistance_pass(atom->nlocal, atom->omega, atom->torque, atom->radius,
-                                               atom->rmass, atom->mask, groupbit, f, update->dt,
-                                               dt_ref_ > 0);
+  if (dt_ref_ > 0) {
+    half_pass();
+    return;
+  }
+  // per step (dt_ref "step"): the seed's multiplication
+  removed_local_ += rotational_resistance_per_step_pass(atom->nlocal, atom->omega, atom->radius, atom->rmass,
+                                                        atom->mask, groupbit, factor_);
+}
+
+void FixRotationalResistance::post_integrate() { half_pass(); }
+
+// The exact viscous torque over the half step just kicked.
+void FixRotationalResistance::half_pass() {
+  using namespace collapse::contact;
+  removed_local_ += rotational_resistance_half_pass(atom->nlocal, atom->omega, atom->torque, atom->radius,
+                                                    atom->rmass, atom->mask, groupbit, factor_, update->dt,
+                                                    dt_ref_);
 }
 
 double FixRotationalResistance::compute_scalar() {

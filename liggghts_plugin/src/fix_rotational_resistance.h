@@ -2,16 +2,17 @@
 //
 //   fix ID group rotational/resistance FACTOR [dt_ref DT|step]
 //
-// Multiplies the angular velocity of every particle of the group by
-// f = FACTOR^(dt/DT) once per step (dt the current time step), at
-// end_of_step (after the integrator's final half kick, so the value seen by
-// output at that step is the damped one): FACTOR is the factor per reference
-// step DT, and omega decays as FACTOR^(t/DT) whatever the step
-// (contact/rotational_resistance.hpp). `dt_ref step` (the default) takes
-// DT = dt: FACTOR every step. The rotational kinetic energy removed,
-// sum (1 - f^2) I omega^2 / 2 with I = 2/5 m r^2, is accumulated; global
-// scalar = cumulative removed energy, summed over all processes
-// (extensive); it starts at zero when the fix is created.
+// With `dt_ref DT` the resistance is a rate: FACTOR per reference step DT,
+// a viscous torque under which a free spin decays as FACTOR^(t/DT) whatever
+// the step dt (contact/rotational_resistance.hpp). It is applied exactly
+// over each half of the step, after each of the integrator's half kicks
+// (post_integrate and end_of_step), so that the omega the step's contact
+// forces see is damped too (contact/rotational_resistance_pass.hpp).
+// `dt_ref step` (the default) is the seed's rule: omega *= FACTOR once per
+// step, at end_of_step. The rotational kinetic energy removed,
+// sum I (|omega_before|^2 - |omega_after|^2) / 2 with I = 2/5 m r^2, is
+// accumulated; global scalar = cumulative removed energy, summed over all
+// processes (extensive); it starts at zero when the fix is created.
 #pragma once
 
 #include "fix.h"
@@ -23,10 +24,12 @@ class FixRotationalResistance : public Fix {
   FixRotationalResistance(LAMMPS* lmp, int narg, char** arg);
   int setmask() override;
   void init() override;
+  void post_integrate() override;
   void end_of_step() override;
   double compute_scalar() override;
 
  private:
+  void half_pass();
   double factor_;
   double dt_ref_ = 0;         // s; 0: the run's own step
   double removed_local_ = 0;  // this process, cumulative
