@@ -659,9 +659,10 @@ void resolve_dem(Flat& f, Case& c, const ErrAt& err_at) {
   }
   f["dem.dt"] = Entry{d.dt, "(derived)", 0};
   // the rotational resistance's reference step (stiffest of pair and wall
-  // contacts), of the material's stiffnesses: stiffness_scale does not
-  // change it, so that softening the springs changes the contacts only
-  d.pfc_auto_dt = pfc_auto_timestep(d.mass, d.radius, std::max(d.kn, d.kn_wall), std::max(d.ks, d.ks_wall));
+  // contacts), of the material's stiffnesses and grain mass: neither
+  // stiffness_scale nor density_scale changes it, so that the two speed
+  // levers change the contacts and the inertia only, not the damping rate
+  d.pfc_auto_dt = pfc_auto_timestep(d.density * vp, d.radius, std::max(d.kn, d.kn_wall), std::max(d.ks, d.ks_wall));
   {
     const Value& ref = f.at("dem.rotational_resistance_dt_ref").value;
     if (auto given = std::get_if<double>(&ref)) {

@@ -206,6 +206,10 @@ TEST(CaseReader, StiffnessScale) {
   EXPECT_DOUBLE_EQ(s.dem.kn, 17000.0);
   EXPECT_DOUBLE_EQ(s.dem.pfc_auto_dt, one.dem.pfc_auto_dt);
   EXPECT_DOUBLE_EQ(s.dem.rotational_resistance_dt_ref, one.dem.rotational_resistance_dt_ref);
+  // density scaling: heavier grains, a longer step, the same reference step
+  auto heavy = with("density_scale = 10.0\n");
+  EXPECT_NEAR(heavy.dem.dt / one.dem.dt, std::sqrt(10.0), 1e-12);
+  EXPECT_DOUBLE_EQ(heavy.dem.pfc_auto_dt, one.dem.pfc_auto_dt);
   // with the convention: the series springs, then the scale
   auto b = with("stiffness_scale = 0.01\nstiffness_convention = \"pfc_ball\"\n");
   EXPECT_DOUBLE_EQ(b.dem.kn_contact, 85.0);
