@@ -71,5 +71,20 @@ inline double rotational_resistance_half_pass(int n, double** omega, double** to
   return rotational_resistance_loop<true>(n, omega, torque, radius, rmass, mask, groupbit, h, 0.5 * dt);
 }
 
+// What the engines' fixes do, in one place. The rate form (dt_ref > 0)
+// acts after both half kicks (post_integrate and end_of_step), the seed's
+// per-step rule (dt_ref <= 0: "step") at end_of_step only.
+inline bool rotational_resistance_acts_mid_step(double dt_ref) { return dt_ref > 0; }
+
+// The pass after a half kick (second_kick: the end_of_step one); returns
+// the rotational kinetic energy removed.
+inline double rotational_resistance_after_kick(bool second_kick, int n, double** omega, double** torque,
+                                               const double* radius, const double* rmass, const int* mask,
+                                               int groupbit, double factor, double dt, double dt_ref) {
+  if (rotational_resistance_acts_mid_step(dt_ref))
+    return rotational_resistance_half_pass(n, omega, torque, radius, rmass, mask, groupbit, factor, dt, dt_ref);
+  return second_kick ? rotational_resistance_per_step_pass(n, omega, radius, rmass, mask, groupbit, factor) : 0.0;
+}
+
 }  // namespace contact
 }  // namespace collapse

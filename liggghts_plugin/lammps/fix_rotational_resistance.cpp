@@ -40,11 +40,10 @@ FixRotationalResistance::FixRotationalResistance(LAMMPS* lmp, int narg, char** a
   time_depend = 1;
 }
 
-// The rate form acts after both half kicks (post_integrate: the first,
-// before the step's forces; end_of_step: the second); the seed's per-step
-// rule once, at the end.
 int FixRotationalResistance::setmask() {
-  return dt_ref_ > 0 ? (FixConst::POST_INTEGRATE | FixConst::END_OF_STEP) : FixConst::END_OF_STEP;
+  return collapse::contact::rotational_resistance_acts_mid_step(dt_ref_)
+             ? (FixConst::POST_INTEGRATE | FixConst::END_OF_STEP)
+             : FixConst::END_OF_STEP;
 }
 
 void FixRotationalResistance::init() {
@@ -52,25 +51,15 @@ void FixRotationalResistance::init() {
     error->all(FLERR, std::string("fix rotational/resistance requires atom style sphere"));
 }
 
-void FixRotationalResistance::end_of_step() {
-  using namespace collapse::contact;
-  if (dt_ref_ > 0) {
-    half_pass();
-    return;
-  }
-  // per step (dt_ref "step"): the seed's multiplication
-  removed_local_ += rotational_resistance_per_step_pass(atom->nlocal, atom->omega, atom->radius, atom->rmass,
-                                                        atom->mask, groupbit, factor_);
-}
+// After each half kick (contact/rotational_resistance_pass.hpp says which
+// pass runs where).
+void FixRotationalResistance::post_integrate() { after_kick(false); }
+void FixRotationalResistance::end_of_step() { after_kick(true); }
 
-void FixRotationalResistance::post_integrate() { half_pass(); }
-
-// The exact viscous torque over the half step just kicked.
-void FixRotationalResistance::half_pass() {
-  using namespace collapse::contact;
-  removed_local_ += rotational_resistance_half_pass(atom->nlocal, atom->omega, atom->torque, atom->radius,
-                                                    atom->rmass, atom->mask, groupbit, factor_, update->dt,
-                                                    dt_ref_);
+void FixRotationalResistance::after_kick(bool second_kick) {
+  removed_local_ += collapse::contact::rotational_resistance_after_kick(
+      second_kick, atom->nlocal, atom->omega, atom->torque, atom->radius, atom->rmass, atom->mask, groupbit,
+      factor_, update->dt, dt_ref_);
 }
 
 double FixRotationalResistance::compute_scalar() {

@@ -29,7 +29,7 @@ class FixRotationalResistance : public Fix {
   double compute_scalar() override;
 
  private:
-  void half_pass();
+  void after_kick(bool second_kick);
   double factor_;
   double dt_ref_ = 0;         // s; 0: the run's own step
   double removed_local_ = 0;  // this process, cumulative
