@@ -54,3 +54,22 @@ def test_noise_floor_and_marks():
     # with two seeds there is no noise floor and nothing is marked
     two = [r for r in rows if not (r["lever"] == "seed" and r["value"] == 12347)]
     assert conv.noise_floor(two) is None and "~" not in conv.lever_table(two, case, lad)
+
+
+def test_recommendations_use_the_same_noise_floor(tmp_path):
+    """recommendations.md states the noise floor as the lever table does
+    (sigma of the seed ladder and 2 sqrt(2) sigma), not a second definition."""
+    conv = _convergence()
+    seeds = [0.29, 0.30, 0.31]
+    rows = [_row("seed", 12345 + k, k == 0, 1000, v, wall_clock_seconds=10.0) for k, v in enumerate(seeds)]
+    for r in rows:
+        for m in conv.METRICS:
+            r[f"err_{m}"] = abs(r[m] - rows[0][m]) / abs(rows[0][m])
+    conv.recommend(rows, tmp_path / "rec.md", "x", False)
+    text = (tmp_path / "rec.md").read_text()
+    sigma = 0.01 / 0.30
+    assert f"dE_over_Epi {sigma:.2%} ({2 * math.sqrt(2) * sigma:.1%})" in text
+    assert "3 packings" in text
+    # the largest seed deviation (the old definition, 3.33 % here as well,
+    # but 0.0 % on r_f) does not appear as a second number
+    assert "rf_over_ri 0.00% (0.0%)" in text
