@@ -73,3 +73,14 @@ def test_recommendations_use_the_same_noise_floor(tmp_path):
     # the largest seed deviation (the old definition, 3.33 % here as well,
     # but 0.0 % on r_f) does not appear as a second number
     assert "rf_over_ri 0.00% (0.0%)" in text
+
+
+def test_rung_labels_name_what_the_rung_is():
+    """The stiffness rung states the springs' share of the given values, the
+    SPH resolution rung r_i/dx."""
+    conv = _convergence()
+    case = load_case(SOURCE_DIR / "cases" / "paper" / "a0.55.toml")
+    assert case["dem"]["stiffness_scale"] == pytest.approx(1e-3)
+    assert conv._rung_label(case, "dem.stiffness_scale", 10) == "10 (springs x 0.01)"
+    assert conv._rung_label(case, "sph.dx", case["geometry"]["r_i"] / 14) == "r_i/dx 14"
+    assert conv._rung_label(case, "dem.dt_fraction", 0.05) == "0.05"
