@@ -5,6 +5,7 @@ when it is below 2 sqrt(2) sigma (the scatter of a difference of two runs)."""
 import importlib.machinery
 import importlib.util
 import math
+from pathlib import Path
 
 import pytest
 
@@ -84,3 +85,24 @@ def test_rung_labels_name_what_the_rung_is():
     assert conv._rung_label(case, "dem.stiffness_scale", 10) == "10 (springs x 0.01)"
     assert conv._rung_label(case, "sph.dx", case["geometry"]["r_i"] / 14) == "r_i/dx 14"
     assert conv._rung_label(case, "dem.dt_fraction", 0.05) == "0.05"
+
+
+def test_runs_find_their_case_with_a_relative_results_directory(tmp_path, monkeypatch):
+    """Each rung starts in its own directory: the case file it is given must
+    be found from there, also when --results is relative (it was not)."""
+    conv = _convergence()
+    seen = []
+
+    def fake_run(cmd, stdout=None, stderr=None, env=None, cwd=None):
+        case_file = next(a for a in cmd if a.endswith(".toml"))
+        seen.append((Path(cwd) / case_file).exists())
+
+        class R:
+            returncode = 1
+        return R()
+
+    monkeypatch.setattr(conv.subprocess, "run", fake_run)
+    monkeypatch.chdir(tmp_path)
+    conv.main([str(SOURCE_DIR / "cases" / "demo" / "a0.55.toml"), "--quick", "--solvers", "sph",
+               "--levers", "cfl", "--jobs", "1", "--results", "rel"])
+    assert seen and all(seen)
