@@ -388,10 +388,17 @@ long sph_lattice_count(double r_i, double h_i, double dx) {
       if (x * x + y * y < r2) ++per_layer;
     }
   }
+  return per_layer * sph_lattice_layers(h_i, dx);
+}
+
+long sph_lattice_layers(double h_i, double dx) {
+  // the same test as sph_lattice()'s: layer k is kept while (k+1/2)dx < h_i
   long layers = 0;
   while ((static_cast<double>(layers) + 0.5) * dx < h_i) ++layers;
-  return per_layer * layers;
+  return layers;
 }
+
+double sph_lattice_top(double h_i, double dx) { return static_cast<double>(sph_lattice_layers(h_i, dx)) * dx; }
 
 double available_memory_bytes() {
   std::ifstream f("/proc/meminfo");
@@ -815,6 +822,7 @@ Case resolve(Flat f, const std::string& top_file) {
   check_resource_limits(c, err_at);
   c.dem.n_particles = std::llround(dem_grain_estimate(c));
   c.sph.n_particles = sph_lattice_count(c.geometry.r_i, c.geometry.h_i, c.sph.dx);
+  c.sph.column_top = sph_lattice_top(c.geometry.h_i, c.sph.dx);
   c.dem.memory_estimate = dem_memory_estimate(static_cast<double>(c.dem.n_particles));
   c.sph.memory_estimate = sph_memory_estimate(static_cast<double>(c.sph.n_particles));
 
@@ -974,6 +982,7 @@ std::string Case::resolved_json(int indent) const {
                {"k_c", sph.k_c},
                {"particle_mass", sph.particle_mass},
                {"n_particles", sph.n_particles},
+               {"column_top", sph.column_top},
                {"memory_estimate", sph.memory_estimate},
                {"potential_energy", sph.potential_energy},
                {"steps_to_t_max", static_cast<double>(run.t_max / sph.dt)}};

@@ -138,6 +138,7 @@ struct SphParams {
   double alpha_phi = 0, k_c = 0;  // Drucker-Prager constants for dp_matching
   double particle_mass = 0;  // rho dx^3
   long n_particles = 0;      // lattice points (i+1/2)dx inside r < r_i, z < h_i
+  double column_top = 0;     // the lattice's top, layers x dx (sph_lattice_top): h_i when h_i/dx is an integer
   double memory_estimate = 0;  // bytes an SPH run of n_particles needs (measured per particle)
   double potential_energy = 0;  // E_pi = rho g V h_i / 2
 };
@@ -184,6 +185,12 @@ struct LatticePoint { double x, y, z; };
 std::vector<LatticePoint> sph_lattice(double r_i, double h_i, double dx);
 // The number of those points, counted without storing them.
 long sph_lattice_count(double r_i, double h_i, double dx);
+// The number of the lattice's layers, (k+1/2)dx < h_i, and its top, layers x dx:
+// the height of the column the particles make. The initial stress and the
+// wall's lateral stress are those of this column, not of the nominal h_i
+// (at h_i/dx = 5.5 the lattice is 5 layers high, h_0 = 0.91 h_i).
+long sph_lattice_layers(double h_i, double dx);
+double sph_lattice_top(double h_i, double dx);
 
 // The memory this machine has available for a new run (MemAvailable of
 // /proc/meminfo, bytes; 0 where unknown).

@@ -39,7 +39,7 @@ SolverParams solver_params(const collapse::Case& c, int threads) {
   p.gravity = c.gravity;
   p.base = s.base == collapse::SlipCondition::free_slip ? GhostBaseBui2008::Base::free_slip
                                                        : GhostBaseBui2008::Base::no_slip;
-  p.base_repulsion_D = base_repulsion_strength(c.gravity, c.geometry.h_i);
+  p.base_repulsion_D = base_repulsion_strength(c.gravity, s.column_top);
   p.base_repulsion_r0 = base_repulsion_range(s.dx);
   // rough (no-slip) base: Coulomb friction of the walls' angle; free slip: none
   p.base_friction = s.base == collapse::SlipCondition::no_slip ? c.wall.mu : 0.0;
@@ -61,7 +61,7 @@ SolverParams solver_params(const collapse::Case& c, int threads) {
   w.K = s.bulk_modulus;
   w.K0 = 1.0 - std::sin(s.friction_angle * M_PI / 180.0);
   w.gravity = c.gravity;
-  w.h_i = c.geometry.h_i;
+  w.h_i = s.column_top;   // the lattice's column: its lateral stress ends at its top
   return p;
 }
 
@@ -74,7 +74,9 @@ void initial_state(const collapse::Case& c, std::vector<double>& pos, std::vecto
     pos[3 * i] = pts[i].x;
     pos[3 * i + 1] = pts[i].y;
     pos[3 * i + 2] = pts[i].z;
-    const double szz = -c.sph.density * c.gravity * (c.geometry.h_i - pts[i].z);
+    // geostatic stress of the column the lattice makes (its top, not the
+    // nominal h_i: the two differ when h_i/dx is not an integer)
+    const double szz = -c.sph.density * c.gravity * (c.sph.column_top - pts[i].z);
     sig[6 * i + 0] = K0 * szz;
     sig[6 * i + 1] = K0 * szz;
     sig[6 * i + 2] = szz;

@@ -21,6 +21,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
 from collapse import metrics as M  # noqa: E402
+from collapse import uncertainty as U  # noqa: E402
 from collapse.locks import atomic, write_atomic  # noqa: E402
 from collapse.output import RunFile  # noqa: E402
 
@@ -32,6 +33,8 @@ KIND = {"sph": "sph", "dem": "dem", "lammps": "dem"}
 LABEL = {"sph": "SPH", "dem": "DEM", "lammps": "DEM (LAMMPS)"}
 COLOR = {"sph": "tab:red", "dem": "0.45", "lammps": "tab:blue"}
 MARKER = {"sph": "o", "dem": "s", "lammps": "^"}
+# a small shift in a per solver in figures 5 and 7, so that error bars at one a do not hide each other
+A_SHIFT = {"sph": -0.015, "dem": 0.015, "lammps": 0.045}
 
 # Where each solver's output lives, relative to the results directory of the
 # set ({case} is the case file's stem, e.g. a2.0). The one place to change it.
@@ -99,9 +102,23 @@ def _write_csv(path, header, rows):
 
 
 def _savefig(fig, path):
-    """A figure written whole or not at all (locks.atomic)."""
+    """A figure written whole or not at all (locks.atomic); a legend placed
+    outside the axes is kept in the picture."""
     with atomic(path) as tmp:
-        fig.savefig(tmp, dpi=130, format="png")
+        fig.savefig(tmp, dpi=130, format="png", bbox_inches="tight")
+
+
+def _u(unc, solver, case, key, value):
+    """The absolute uncertainty of one metric of one run (NaN when unknown):
+    the set's file (collapse.uncertainty) for the solver's method."""
+    if unc is None or not _finite(value):
+        return math.nan
+    return unc.absolute(KIND.get(solver, solver), case, key, value)
+
+
+def _pm(v, u, digits=4):
+    """v, or v +- u when u is known."""
+    return _fmt(v, digits) + (f" ± {u:.2g}" if _finite(u) and _finite(v) else "")
 
 
 def _interp_finite(x, xs, ys):
@@ -234,26 +251,28 @@ def fig_side(results_dir, case, a, fname, loaded):
     plt.close(fig)
 
 
-def fig5(results_dir, cases, loaded):
+def fig5(results_dir, cases, loaded, unc=None):
     rows = []
     for case, a, _p in cases:
         for solver in shown_solvers(loaded):
             m = loaded.get((solver, case))
             if m is not None:
                 rows.append((solver, a, m["hf_over_hi"], m["hf_over_ri"], m["rf_over_ri"],
-                             m.get("hf_over_h0", math.nan), m.get("r99_over_ri", math.nan)))
+                             m.get("hf_over_h0", math.nan), m.get("r99_over_ri", math.nan))
+                            + tuple(_u(unc, solver, case, k, m.get(k, math.nan))
+                                    for k in ("hf_over_hi", "rf_over_ri", "r99_over_ri")))
     avals = sorted({a for _c, a, _p in cases if a is not None})
     angles = set_reference_angles(loaded)
     for _label, th in angles:
         for a in avals:
             d = M.geometric_deposit(a, th)
-            rows.append((_ref_tag(th), a, d["hf_over_hi"], d["h_f"], d["r_f"], math.nan, math.nan))
+            rows.append((_ref_tag(th), a, d["hf_over_hi"], d["h_f"], d["r_f"]) + (math.nan,) * 5)
     for a in avals:
         hl = float(M.lube_height(a))
-        rows.append(("lube2004", a, hl / a, hl, float(M.lube_runout(a)), math.nan, math.nan))
+        rows.append(("lube2004", a, hl / a, hl, float(M.lube_runout(a))) + (math.nan,) * 5)
     _write_csv(os.path.join(results_dir, "fig5.csv"),
                ["solver", "a", "hf_over_hi", "hf_over_ri", "rf_over_ri", "hf_over_h0",
-                "r99_over_ri"], rows)
+                "r99_over_ri", "u_hf_over_hi", "u_rf_over_ri", "u_r99_over_ri"], rows)
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
     ag = np.linspace(0.3, max(2.3, max(avals, default=2.0) + 0.3), 201)   # past the largest a of the set (a = 3 in the dynamic sets)
     for (label, th), (ls, col) in zip(angles, REFERENCE_STYLES):
@@ -264,17 +283,21 @@ def fig5(results_dir, cases, loaded):
     ax1.plot(ag, M.lube_height(ag) / ag, "b-", lw=1, label="Lube et al. 2004 (dynamic)")
     ax2.plot(ag, M.lube_runout(ag), "b-", lw=1, label="Lube et al. 2004 (dynamic)")
     for solver, mk in ((so, MARKER[so]) for so in shown_solvers(loaded)):
-        pts = [(r[1], r[2], r[4], r[6]) for r in rows if r[0] == solver]
+        pts = [(r[1], r[2], r[4], r[6], r[7], r[8], r[9]) for r in rows if r[0] == solver]
         if pts:
-            a_, h_, rf_, r99_ = zip(*pts)
-            ax1.plot(a_, h_, mk, color=COLOR[solver], ms=7, label=LABEL[solver])
-            ax2.plot(a_, rf_, mk, color=COLOR[solver], ms=7, label=f"{LABEL[solver]} r_f")
-            ax2.plot(a_, r99_, mk, color=COLOR[solver], ms=7, mfc="none",
-                     label=f"{LABEL[solver]} r_99 (99 % of the mass)")
+            a_, h_, rf_, r99_, uh, ur, u99 = (np.array(v, float) for v in zip(*pts))
+            a_ = a_ + A_SHIFT[solver]
+            bars = dict(capsize=3, elinewidth=1, ls="none")   # error bars: +- u (collapse.uncertainty)
+            ax1.errorbar(a_, h_, yerr=_bars(uh), fmt=mk, color=COLOR[solver], ms=7, label=LABEL[solver], **bars)
+            ax2.errorbar(a_, rf_, yerr=_bars(ur), fmt=mk, color=COLOR[solver], ms=7, label=f"{LABEL[solver]} r_f", **bars)
+            ax2.errorbar(a_, r99_, yerr=_bars(u99), fmt=mk, color=COLOR[solver], ms=7, mfc="none",
+                         label=f"{LABEL[solver]} r_99 (99 % of the mass)", **bars)
     ax1.set(xlabel="a = h_i / r_i", ylabel="h_f / h_i", title="(a) final height")
     ax2.set(xlabel="a = h_i / r_i", ylabel="r_f / r_i", title="(b) runout")
-    ax1.legend(fontsize=8)
-    ax2.legend(fontsize=8)
+    # legends below the axes: they never cover a point
+    for ax in (ax1, ax2):
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
+    _uncertainty_note(fig, unc)
     fig.tight_layout()
     _savefig(fig, os.path.join(results_dir, "fig5.png"))
     plt.close(fig)
@@ -311,35 +334,49 @@ def fig6(results_dir, cases, loaded):
     return rows
 
 
-def fig7(results_dir, cases, loaded):
+def fig7(results_dir, cases, loaded, unc=None):
     rows = []
     for case, a, _p in cases:
         for solver in shown_solvers(loaded):
             m = loaded.get((solver, case))
             if m is not None and _finite(m["dE_over_Epi"]):
-                rows.append((solver, a, m["dE_over_Epi"]))
+                rows.append((solver, a, m["dE_over_Epi"], _u(unc, solver, case, "dE_over_Epi", m["dE_over_Epi"])))
     avals = sorted({a for _c, a, _p in cases if a is not None})
     angles = set_reference_angles(loaded)
     for _label, th in angles:
         for a in avals:
-            rows.append((_ref_tag(th), a, M.geometric_deposit(a, th)["dE_over_Epi"]))
-    _write_csv(os.path.join(results_dir, "fig7.csv"), ["solver", "a", "dE_over_Epi"], rows)
+            rows.append((_ref_tag(th), a, M.geometric_deposit(a, th)["dE_over_Epi"], math.nan))
+    _write_csv(os.path.join(results_dir, "fig7.csv"), ["solver", "a", "dE_over_Epi", "u_dE_over_Epi"], rows)
     fig, ax = plt.subplots(figsize=(6, 4))
     ag = np.linspace(0.3, max(2.3, max(avals, default=2.0) + 0.3), 201)   # past the largest a of the set (a = 3 in the dynamic sets)
     for (label, th), (ls, col) in zip(angles, REFERENCE_STYLES):
         ax.plot(ag, [M.geometric_deposit(a, th)["dE_over_Epi"] for a in ag], color=col, ls=ls,
                 lw=1, label=f"geometric, {th:.1f} deg ({label})")
     for solver, mk in ((so, MARKER[so]) for so in shown_solvers(loaded)):
-        pts = [(r[1], r[2]) for r in rows if r[0] == solver]
+        pts = [(r[1], r[2], r[3]) for r in rows if r[0] == solver]
         if pts:
-            a_, e_ = zip(*pts)
-            ax.plot(a_, e_, mk, color=COLOR[solver], ms=7, label=LABEL[solver])
+            a_, e_, ue = (np.array(v, float) for v in zip(*pts))
+            a_ = a_ + A_SHIFT[solver]
+            ax.errorbar(a_, e_, yerr=_bars(ue), fmt=mk, color=COLOR[solver], ms=7, label=LABEL[solver],
+                        capsize=3, elinewidth=1, ls="none")
     ax.set(xlabel="a = h_i / r_i", ylabel="dE / E_pi", title="Normalised energy dissipation")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    _uncertainty_note(fig, unc)
     fig.tight_layout()
     _savefig(fig, os.path.join(results_dir, "fig7.png"))
     plt.close(fig)
     return rows
+
+
+def _bars(u):
+    """yerr for errorbar: the uncertainties, 0 where unknown (no bar)."""
+    u = np.asarray(u, float)
+    return np.where(np.isfinite(u), u, 0.0)
+
+
+def _uncertainty_note(fig, unc):
+    fig.text(0.01, 0.0, "error bars: ± u (docs/uncertainty.md)" if unc is not None
+             else "no uncertainty known for this set (no uncertainty.json)", fontsize=6, color="0.4")
 
 
 def fig8(results_dir, cases, loaded):
@@ -381,23 +418,32 @@ def final_deposit(m):
     return m is not None and m["status"] == "completed" and m.get("settled") != 0
 
 
-def findings(cases, loaded):
+def _margin(m, u):
+    """A criterion's margin as evidence: m, and +- 2u when u is known."""
+    return f"margin {m:+.3f}" + (f" ± {U.K_COVERAGE * u:.3f}" if _finite(u) else "")
+
+
+def findings(cases, loaded, unc=None):
     """[(statement, verdict, evidence)] for the seed's qualitative findings.
     Only final deposits count (final_deposit); a run killed, diverged or
-    stopped at t_max before settling is plotted but not judged."""
+    stopped at t_max before settling is plotted but not judged. With the
+    set's uncertainty (unc) each criterion's margin is weighed against 2u
+    (collapse.uncertainty.judge: holds / fails / undecided); without it,
+    and for the criteria it does not cover, by its sign."""
     loaded = {k: v for k, v in loaded.items() if final_deposit(v)}
     out = []
     # 1 deposit keeps its height at a = 0.55
     case = _case_for(cases, A_SMALL)
-    flags, ev = [], []
+    crit, ev = [], []
     for solver in shown_solvers(loaded):
         m = loaded.get((solver, case)) if case else None
         if m is None or not _finite(m.get("hf_over_h0", math.nan)):
             continue
         tol = M.KEEPS_HEIGHT_TOLERANCE
-        flags.append(m["hf_over_h0"] >= 1 - tol)
-        ev.append(f"{LABEL[solver]} h_f/h_0 = {m['hf_over_h0']:.3f} (holds if >= {1 - tol:.3f})")
-    out.append((f"The deposit keeps its height at a = {A_SMALL}", _verdict(flags),
+        mg, u = m["hf_over_h0"] - (1 - tol), _u(unc, solver, case, "hf_over_h0", m["hf_over_h0"])
+        crit.append((mg, u))
+        ev.append(f"{LABEL[solver]} h_f/h_0 = {m['hf_over_h0']:.3f} (holds if >= {1 - tol:.3f}; {_margin(mg, u)})")
+    out.append((f"The deposit keeps its height at a = {A_SMALL}", U.judge(crit),
                 "; ".join(ev) or "no final deposit"))
     # 2 a cone with a tip at a = 2.0
     case = _case_for(cases, A_LARGE)
@@ -413,31 +459,37 @@ def findings(cases, loaded):
     out.append((f"The deposit at a = {A_LARGE} is a cone with a tip", _verdict(flags),
                 "; ".join(ev) or "no final deposit"))
     # 3 DEM runout slightly larger than SPH
-    flags, ev = [], []
+    crit, ev = [], []
     for case, a, _p in cases:
         d, s = loaded.get(("dem", case)), loaded.get(("sph", case))
         if d is None or s is None or not _finite(d["rf_over_ri"], s["rf_over_ri"]):
             continue
         rel = _rel(d["rf_over_ri"], s["rf_over_ri"])
-        flags.append(0 < rel < SLIGHTLY)
+        # u of (d - s)/s from the two relative uncertainties
+        ud = _u(unc, "dem", case, "rf_over_ri", d["rf_over_ri"]) / d["rf_over_ri"]
+        us = _u(unc, "sph", case, "rf_over_ri", s["rf_over_ri"]) / s["rf_over_ri"]
+        u = (1 + rel) * math.hypot(ud, us)
+        crit += [(rel, u), (SLIGHTLY - rel, u)]
         ev.append(f"a = {a}: DEM {d['rf_over_ri']:.3f}, SPH {s['rf_over_ri']:.3f} r_i "
-                  f"({100 * rel:+.1f} %)")
+                  f"({100 * rel:+.1f} %" + (f" ± {100 * U.K_COVERAGE * u:.1f} %" if _finite(u) else "") + ")")
     out.append((f"DEM runout is slightly larger than SPH (by 0 to {100 * SLIGHTLY:g} %)",
-                _verdict(flags), "; ".join(ev) or "no pair of final deposits"))
+                U.judge(crit), "; ".join(ev) or "no pair of final deposits"))
     # 4 dE/E_pi grows with a
-    flags, ev = [], []
+    crit, ev = [], []
     for solver in shown_solvers(loaded):
-        pts = sorted((a, loaded[solver, c]["dE_over_Epi"]) for c, a, _p in cases
+        pts = sorted((a, loaded[solver, c]["dE_over_Epi"], _u(unc, solver, c, "dE_over_Epi", loaded[solver, c]["dE_over_Epi"]))
+                     for c, a, _p in cases
                      if loaded.get((solver, c)) is not None
                      and _finite(loaded[solver, c]["dE_over_Epi"]))
         if len(pts) < 2:
             continue
-        vals = [v for _a, v in pts]
-        flags.append(all(v1 > v0 for v0, v1 in zip(vals, vals[1:])))
-        ev.append(f"{LABEL[solver]}: " + ", ".join(f"{a}: {v:.3f}" for a, v in pts))
-    out.append(("dE/E_pi grows with a", _verdict(flags), "; ".join(ev) or "fewer than two final deposits"))
+        steps = [(v1 - v0, math.hypot(u0, u1)) for (_a0, v0, u0), (_a1, v1, u1) in zip(pts, pts[1:])]
+        crit += steps
+        ev.append(f"{LABEL[solver]}: " + ", ".join(f"{a}: {_pm(v, u, 3)}" for a, v, u in pts)
+                  + " (smallest step " + _margin(*min(steps)) + ")")
+    out.append(("dE/E_pi grows with a", U.judge(crit), "; ".join(ev) or "fewer than two final deposits"))
     # 5 E_f/E_d grows with time, largest at a = 0.55
-    flags, ev, final = [], [], {}
+    flags, ev, final, ufinal = [], [], {}, {}
     for case, a, _p in cases:
         m = loaded.get(("dem", case))
         if m is None or "share" not in m:
@@ -447,17 +499,20 @@ def findings(cases, loaded):
         if not all(_finite(x) for x in v):
             continue
         final[a] = v[-1]
+        ufinal[a] = _u(unc, "dem", case, "Ef_over_Ed", v[-1])
         flags.append(v[0] <= v[1] + 0.01 and v[1] <= v[2] + 0.01 and v[2] > v[0])
         ev.append(f"a = {a}: " + ", ".join(f"{x:.3f}" for x in v))
     out.append(("DEM E_f/E_d grows with time (values at t_n = 0.25, 0.5, 1)", _verdict(flags),
-                "; ".join(ev) or "no DEM dissipation tallies"))
+                ("; ".join(ev) or "no DEM dissipation tallies")
+                + ("; the time trend within a run has no measured uncertainty" if unc is not None and ev else "")))
     if len(final) >= 2 and A_SMALL in final:
-        ok = all(final[A_SMALL] >= v for v in final.values())
-        verdict = "holds" if ok else "fails"
+        crit = [(final[A_SMALL] - v, math.hypot(ufinal[A_SMALL], ufinal[a])) for a, v in final.items() if a != A_SMALL]
+        verdict = U.judge(crit)
+        ev6 = ", ".join(f"a = {a}: {_pm(v, ufinal[a], 3)}" for a, v in sorted(final.items())) \
+            + " (smallest " + _margin(*min(crit)) + ")"
     else:
-        verdict = "n/a"
-    out.append((f"DEM E_f/E_d at t_n = 1 is largest at a = {A_SMALL}", verdict,
-                ", ".join(f"a = {a}: {v:.3f}" for a, v in sorted(final.items())) or "n/a"))
+        verdict, ev6 = "n/a", ", ".join(f"a = {a}: {v:.3f}" for a, v in sorted(final.items())) or "n/a"
+    out.append((f"DEM E_f/E_d at t_n = 1 is largest at a = {A_SMALL}", verdict, ev6))
     return out
 
 
@@ -477,7 +532,7 @@ METRIC_ROWS = (
 )
 
 
-def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None):
+def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None, unc=None):
     L = [f"# Collapse comparison: {set_name}", "",
          f"Generated {_dt.datetime.now(_dt.timezone.utc):%Y-%m-%d %H:%M UTC} from the outputs in "
          f"`{results_dir}`. Metric definitions: docs/metrics.md. Relative difference = "
@@ -510,6 +565,16 @@ def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None):
     L += ["Runout threshold t_r = max(dem.d_p, sph.dx) of each case, the same for both solvers: "
           + (", ".join(f"{t:g} mm" for t in thr) or "n/a") + ". Reference angles (the cases' own "
           "materials): " + "; ".join(f"{lab} {th:.1f} deg" for lab, th in angles) + ".", ""]
+    if unc is None:
+        L += ["No uncertainty is known for this set (its case folder has no uncertainty.json; "
+              "scripts/convergence makes it): the values are single runs, their differences not judged.", ""]
+    else:
+        L += [f"Uncertainty: `{os.path.basename(os.path.dirname(unc.path))}/{os.path.basename(unc.path)}` "
+              "(docs/uncertainty.md). A value is given as v ± u, u the combined uncertainty of one run "
+              "(its parts below); a difference is *resolved* when it exceeds 2 sqrt(u_SPH^2 + u_DEM^2), "
+              "and a finding holds or fails only when its margin exceeds twice its uncertainty "
+              "(else undecided). Parts measured:", ""]
+        L += [f"- {line}" for line in unc.describe()] + [""]
     lmp = "lammps" in shown_solvers(loaded)
     for case, a, _p in cases:
         L += [f"### {case} (a = {a})", "",
@@ -535,7 +600,10 @@ def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None):
             star = {n: ("*" if m is not None and not final_deposit(m) and _finite(v) else "")
                     for n, m, v in (("s", s, sv), ("d", d, dv))}
             rs = "*" if star["s"] or star["d"] else ""
-            row = (f"| {label} | {_fmt(sv)}{star['s']} | {_fmt(dv)}{star['d']} | "
+            us, ud = _u(unc, "sph", case, key, sv), _u(unc, "dem", case, key, dv)
+            res = U.resolved(dv, ud, sv, us)
+            rs += {True: " resolved", False: " unresolved", None: ""}[res]
+            row = (f"| {label} | {_pm(sv, us)}{star['s']} | {_pm(dv, ud)}{star['d']} | "
                    f"{'n/a' if not _finite(rel) else f'{100 * rel:+.1f} %{rs}'} | "
                    + " | ".join(gv) + f" | {lube} |")
             if lmp:
@@ -556,7 +624,7 @@ def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None):
           "Judged on final deposits only: runs with status completed that did not stop "
           "unsettled at t_max. Criteria: docs/metrics.md.", "",
           "| # | finding | verdict | evidence |", "|---|---|---|---|"]
-    for i, (stmt, verdict, ev) in enumerate(findings(cases, loaded), 1):
+    for i, (stmt, verdict, ev) in enumerate(findings(cases, loaded, unc), 1):
         L.append(f"| {i} | {stmt} | **{verdict}** | {ev} |")
     L.append("")
     text = "\n".join(L)
@@ -564,16 +632,17 @@ def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None):
     return text
 
 
-def make_all(results_dir, cases, set_name=None, runs_info=None):
-    """Write every figure, CSV and summary.md. cases: [(stem, a, case_path)]."""
+def make_all(results_dir, cases, set_name=None, runs_info=None, unc=None):
+    """Write every figure, CSV and summary.md. cases: [(stem, a, case_path)];
+    unc: the set's uncertainty (collapse.uncertainty.load), None if unknown."""
     os.makedirs(results_dir, exist_ok=True)
     cases = sorted(cases, key=lambda c: (c[1] is None, c[1] if c[1] is not None else 0, c[0]))
     loaded, why = load_metrics(results_dir, cases)
     fig_side(results_dir, _case_for(cases, A_SMALL), A_SMALL, "fig3.png", loaded)
     fig_side(results_dir, _case_for(cases, A_LARGE), A_LARGE, "fig4.png", loaded)
-    fig5(results_dir, cases, loaded)
+    fig5(results_dir, cases, loaded, unc)
     fig6(results_dir, cases, loaded)
-    fig7(results_dir, cases, loaded)
+    fig7(results_dir, cases, loaded, unc)
     fig8(results_dir, cases, loaded)
     return summary_md(results_dir, set_name or os.path.basename(os.path.abspath(results_dir)),
-                      cases, loaded, why, runs_info)
+                      cases, loaded, why, runs_info, unc)

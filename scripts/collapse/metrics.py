@@ -425,8 +425,11 @@ def lube_height(a):
 
 
 # =============================================================== run metrics
-def run_metrics(run, with_history=True):
+def run_metrics(run, with_history=True, threshold=None):
     """Every metric of one run file (path or RunFile) as a dict.
+
+    threshold: the runout threshold t_r in metres (default the case's,
+    runout_threshold); a resolution ladder holds one for all its rungs.
 
     Keys: solver, case_name, status, a, r_i, h_i, size, h_0, h0_over_hi, h_f, hf_over_hi,
     hf_over_h0, hf_over_ri, h_corner, r_f, rf_over_ri, runout_threshold, r_99,
@@ -441,6 +444,8 @@ def run_metrics(run, with_history=True):
     try:
         solver = rf.solver
         geo = case_geometry(rf.case, solver)
+        if threshold is not None:
+            geo["runout_threshold"] = float(threshold)
         out = {
             "solver": solver, "case_name": rf.case_name, "status": rf.status,
             "path": rf.path, "a": geo["a"], "r_i": geo["r_i"], "h_i": geo["h_i"],

@@ -23,7 +23,7 @@ def _convergence():
 
 def _row(lever, value, reference, steps, dE, **other):
     r = {"solver": "dem", "lever": lever, "value": value, "reference": reference, "steps": steps,
-         "hf_over_hi": 1.0, "hf_over_h0": 1.0, "rf_over_ri": 1.3, "dE_over_Epi": dE, "Ef_over_Ed": 0.6}
+         "hf_over_hi": 1.0, "hf_over_h0": 1.0, "rf_over_ri": 1.3, "r99_over_ri": 1.5, "dE_over_Epi": dE, "Ef_over_Ed": 0.6}
     r.update(other)
     return r
 
@@ -78,12 +78,12 @@ def test_recommendations_use_the_same_noise_floor(tmp_path):
 
 def test_rung_labels_name_what_the_rung_is():
     """The stiffness rung states the springs' share of the given values, the
-    SPH resolution rung r_i/dx."""
+    SPH resolution rung r_i/dx and the column's whole layers h_i/dx."""
     conv = _convergence()
     case = load_case(SOURCE_DIR / "cases" / "paper" / "a0.55.toml")
     assert case["dem"]["stiffness_scale"] == pytest.approx(1e-3)
     assert conv._rung_label(case, "dem.stiffness_scale", 10) == "10 (springs x 0.01)"
-    assert conv._rung_label(case, "sph.dx", case["geometry"]["r_i"] / 14) == "r_i/dx 14"
+    assert conv._rung_label(case, "sph.dx", case["geometry"]["h_i"] / 8) == "r_i/dx 14.5 (h_i/dx 8)"
     assert conv._rung_label(case, "dem.dt_fraction", 0.05) == "0.05"
 
 

@@ -106,6 +106,47 @@ def test_figures_only_writes_everything_finite(tmp_path):
     assert verdicts == ["**holds**"] * 6, summary
 
 
+def test_summary_with_the_sets_uncertainty(tmp_path):
+    """With uncertainty.json in the case folder every value is v +- u, each
+    SPH-DEM difference is resolved or not by 2 sqrt(u_s^2 + u_d^2), figures 5
+    and 7 carry the uncertainties, and a finding whose margin is inside 2u
+    is undecided; without the file the summary says none is known."""
+    set_dir, res = make_set(tmp_path)
+    p = run_compare(set_dir, res, "--figures-only")
+    assert p.returncode == 0, p.stderr
+    plain = (res / "summary.md").read_text()
+    assert "No uncertainty is known for this set" in plain and "±" not in plain
+    from collapse import uncertainty as U
+    f5 = {(r["solver"], float(r["a"])): r for r in read_csv(res / "fig5.csv")}
+    # the fake DEM runs out further than SPH at every a: make a = 1.0's
+    # difference unresolved (u of 30 %) and the others resolved (u of 0.1 %)
+    for a in A_VALUES:
+        u = 0.30 if a == 1.0 else 0.001
+        for solver in ("sph", "dem"):
+            U.merge_parts(str(set_dir / U.FILE_NAME), f"a{a}", solver,
+                          {"packing" if solver == "dem" else "discretisation":
+                           {"relative": {m: u for m in U.METRICS}, "source": "test"}}, "test")
+    p = run_compare(set_dir, res, "--figures-only")
+    assert p.returncode == 0, p.stderr
+    text = (res / "summary.md").read_text()
+    assert "No uncertainty is known" not in text and "uncertainty.json" in text
+    rows = {}
+    for block in text.split("### ")[1:]:
+        stem = block.split()[0]
+        for line in block.splitlines():
+            if line.startswith("| r_f / r_i"):
+                rows[stem] = line
+    rf_s = float(f5["sph", 1.0]["rf_over_ri"])
+    assert f"{rf_s:.4g} ± {0.3 * rf_s:.2g}" in rows["a1.0"]
+    assert " unresolved" in rows["a1.0"] and " resolved" in rows["a0.55"] and "unresolved" not in rows["a0.55"]
+    fig5 = read_csv(res / "fig5.csv")
+    dem1 = next(r for r in fig5 if r["solver"] == "dem" and float(r["a"]) == 1.0)
+    assert float(dem1["u_rf_over_ri"]) == pytest.approx(0.3 * float(dem1["rf_over_ri"]), rel=1e-6)
+    assert all(r["u_dE_over_Epi"] for r in read_csv(res / "fig7.csv") if r["solver"] in ("sph", "dem"))
+    finding3 = next(line for line in text.splitlines() if line.startswith("| 3 |"))
+    assert "**undecided**" in finding3, finding3
+
+
 def test_missing_outputs_are_na(tmp_path):
     set_dir, res = make_set(tmp_path, solvers=("sph",), skip={("sph", 2.0)})
     # a killed run: plotted, listed with its status, not judged

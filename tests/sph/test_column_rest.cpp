@@ -4,6 +4,7 @@
 // carries part of the weight: test_wall_friction.cpp.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -87,4 +88,54 @@ dx = 7.1e-4
   EXPECT_LT(std::fabs(mean_dz), 1e-3 * c.sph.dx);
   EXPECT_LT(s.max_speed(), 1e-2 * std::sqrt(g * h_i));
   EXPECT_EQ(s.corrections(), 0);
+}
+
+// The initial stress is that of the column the lattice makes: at r_i/dx = 8,
+// a = 0.55 (h_i/dx = 4.4) the lattice has 4 layers (its top 4 dx = 0.909 h_i),
+// and the top layer carries half a layer's weight, -rho g dx/2, not
+// rho g (h_i - z).
+TEST(ColumnAtRest, InitialStressOfTheLatticesColumn) {
+  const collapse::Case c = sph_test::make_case(R"(
+name = "top"
+gravity = 9.81
+[geometry]
+r_i = 5.68e-3
+aspect_ratio = 0.55
+[wall]
+speed = 0.0
+[run]
+t_max = 0.01
+output_interval = 0.001
+[sph]
+dx = 7.1e-4
+)");
+  const double dx = c.sph.dx, rho = c.sph.density, g = c.gravity;
+  ASSERT_NEAR(c.geometry.h_i / dx, 4.4, 1e-12);
+  EXPECT_EQ(collapse::sph_lattice_layers(c.geometry.h_i, dx), 4);
+  EXPECT_NEAR(c.sph.column_top, 4 * dx, 1e-15);
+  std::vector<double> pos, sig;
+  sph::initial_state(c, pos, sig);
+  double z_top = 0;
+  for (std::size_t i = 0; i < pos.size() / 3; ++i) z_top = std::max(z_top, pos[3 * i + 2]);
+  EXPECT_NEAR(z_top, 3.5 * dx, 1e-15);
+  for (std::size_t i = 0; i < pos.size() / 3; ++i) {
+    const double expect = -rho * g * (4 * dx - pos[3 * i + 2]);
+    ASSERT_NEAR(sig[6 * i + 2], expect, 1e-9 * rho * g * dx) << "particle " << i;
+  }
+  // a whole number of layers: the lattice's column is the nominal one
+  const collapse::Case d = sph_test::make_case(R"(
+name = "top6"
+gravity = 9.81
+[geometry]
+r_i = 5.68e-3
+aspect_ratio = 0.55
+[wall]
+speed = 0.0
+[run]
+t_max = 0.01
+output_interval = 0.001
+[sph]
+dx = 5.206666666666667e-4
+)");
+  EXPECT_NEAR(d.sph.column_top / d.geometry.h_i, 1.0, 1e-12);
 }

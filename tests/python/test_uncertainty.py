@@ -1,0 +1,115 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The uncertainty of a metric (collapse.uncertainty, docs/uncertainty.md):
+Richardson's extrapolation recovers a known order from three rungs of
+unequal ratios, a ladder that is not monotone falls back to the two-rung
+index, a resolution ladder's metrics are taken at one threshold, the parts
+combine in quadrature, and a finding is holds / fails / undecided by its
+margin against 2u."""
+import importlib.machinery
+import importlib.util
+import json
+import math
+
+import pytest
+
+from conftest import SOURCE_DIR
+from fake_run import write_fake_run
+from collapse import uncertainty as U
+from collapse.metrics import run_metrics
+
+
+def _convergence():
+    loader = importlib.machinery.SourceFileLoader("convergence", str(SOURCE_DIR / "scripts" / "convergence"))
+    spec = importlib.util.spec_from_loader("convergence", loader)
+    mod = importlib.util.module_from_spec(spec)
+    loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.parametrize("p", [0.7, 1.0, 1.5, 2.0])
+def test_richardson_recovers_a_known_order(p):
+    f_inf, C = 1.3, 0.4
+    h = [0.4, 0.55, 1.0, 1.7]          # unequal ratios 1.375, 1.82, 1.7; listed coarse-last on purpose
+    f = [f_inf + C * x ** p for x in h]
+    r = U.richardson(h[::-1], f[::-1])  # any order
+    assert r["order"] == pytest.approx(p, rel=1e-9)
+    assert r["extrapolated"] == pytest.approx(f_inf, rel=1e-9)
+    assert r["converged"] and r["monotone"]
+    # the GCI of a rung: 1.25 |f(h) - f_inf| / |f_inf|
+    assert r["error"](0.55) == pytest.approx(1.25 * C * 0.55 ** p / f_inf, rel=1e-9)
+
+
+def test_a_ladder_that_is_not_monotone_is_not_converged():
+    r = U.richardson([1.0, 2.0, 3.0], [1.00, 1.05, 1.02])
+    assert not r["monotone"] and not r["converged"] and math.isnan(r["order"])
+    # two-rung index with p = 1 and safety 3 against the nearest finer rung
+    assert r["error"](2.0) == pytest.approx(3.0 * 0.05 / (2.0 - 1.0) / 1.00)
+    # the finest rung against its nearest coarser one
+    assert r["error"](1.0) == pytest.approx(3.0 * 0.05 / 1.0 / 1.00)
+    # an order below P_MIN is not convergence either
+    slow = U.richardson([1, 2, 4], [1 + 0.1 * x ** 0.2 for x in (1, 2, 4)])
+    assert slow["monotone"] and slow["order"] == pytest.approx(0.2, rel=1e-6) and not slow["converged"]
+
+
+def test_packing_sigma_combination_and_resolution():
+    assert U.packing_sigma([0.29, 0.30, 0.31]) == pytest.approx(0.01 / 0.30)
+    assert math.isnan(U.packing_sigma([0.3]))
+    assert U.combine({"packing": 0.03, "discretisation": 0.04, "lever:cfl": None}) == pytest.approx(0.05)
+    assert math.isnan(U.combine({}))
+    # resolved beyond 2 sqrt(ux^2 + uy^2)
+    assert U.resolved(1.29, 0.03, 1.20, 0.04) is False      # 0.09 < 2 x 0.05
+    assert U.resolved(1.31, 0.03, 1.20, 0.04) is True
+    assert U.resolved(1.3, math.nan, 1.2, 0.01) is None
+
+
+def test_judge():
+    assert U.judge([(0.05, 0.02)]) == "holds"
+    assert U.judge([(0.03, 0.02)]) == "undecided"
+    assert U.judge([(-0.05, 0.02), (0.5, 0.01)]) == "fails"
+    assert U.judge([(0.03, 0.02), (0.5, 0.01)]) == "undecided"
+    assert U.judge([(0.001, math.nan)]) == "holds"          # no uncertainty: by the sign
+    assert U.judge([]) == "n/a"
+
+
+def test_merge_keeps_other_parts(tmp_path):
+    f = tmp_path / U.FILE_NAME
+    U.merge_parts(str(f), "a0.55", "dem", {"packing": {"relative": {"rf_over_ri": 0.03}}}, "cmd 1")
+    U.merge_parts(str(f), "a0.55", "dem", {"lever:dt_fraction": {"relative": {"rf_over_ri": 0.04,
+                                                                               "hf_over_h0": math.nan}}}, "cmd 2")
+    U.merge_parts(str(f), "a2.0", "sph", {"discretisation": {"relative": {"rf_over_ri": 0.1}}}, "cmd 3")
+    data = json.loads(f.read_text())       # valid JSON: NaN written as null
+    assert data["columns"]["a0.55"]["dem"]["lever:dt_fraction"]["relative"]["hf_over_h0"] is None
+    u = U.load(str(tmp_path))
+    assert u.rel("dem", "a0.55", "rf_over_ri") == pytest.approx(0.05)
+    assert u.rel("sph", "a2.0", "rf_over_ri") == pytest.approx(0.1)
+    assert math.isnan(u.rel("dem", "a0.55", "hf_over_h0")) and math.isnan(u.rel("sph", "a0.55", "rf_over_ri"))
+    assert U.load(str(tmp_path / "nowhere")) is None
+    assert not list(tmp_path.glob("*.lock"))
+
+
+def test_a_ladder_is_measured_at_its_coarsest_threshold(tmp_path):
+    """Three rungs of different sizes: every rung's runout is taken at the
+    coarsest rung's threshold; the coarsest rung's own value is unchanged."""
+    conv = _convergence()
+    got = []
+    for s in (0.4e-3, 0.6e-3, 0.9e-3):
+        path = tmp_path / f"run{s}.h5"
+        write_fake_run(str(path), "sph", 1.0, size=s)
+        job = ("sph", "resolution", "sph.dx", s, None, path)
+        got.append((job, run_metrics(str(path), with_history=False)))
+    assert len({m["runout_threshold"] for _j, m in got}) == 3
+    fixed, thr = conv.at_one_threshold(got)
+    assert thr == pytest.approx(0.9e-3)
+    assert all(m["runout_threshold"] == thr for _j, m in fixed)
+    assert fixed[2][1]["r_f"] == got[2][1]["r_f"]
+    # a finer rung at the larger threshold runs out less far than at its own
+    assert fixed[0][1]["r_f"] < got[0][1]["r_f"]
+
+
+def test_a_resolution_rung_must_keep_the_column_height(tmp_path):
+    conv = _convergence()
+    case = SOURCE_DIR / "cases" / "demo" / "a0.55.toml"
+    with pytest.raises(SystemExit, match="not a whole number"):
+        conv.main([str(case), "--solvers", "sph", "--levers", "resolution",
+                   "--rungs", "sph:resolution=0.001", "--uncertainty", "none", "--results", str(tmp_path)])
+    assert not list(tmp_path.glob("*/runs"))   # refused before any run
