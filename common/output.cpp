@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/case.hpp"
+#include "common/disk_space.hpp"
 
 namespace collapse {
 
@@ -197,6 +198,8 @@ OutputWriter::OutputWriter(const std::string& path, const std::string& solver, c
   auto parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);
   m.pending = path + ".part";
+  // the root attributes hold the case twice (TOML and JSON)
+  require_space(m.pending, 4 * (c.resolved_toml().size() + c.resolved_json().size()) + (256u << 10));
   m.file = H5Fcreate(m.pending.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (m.file < 0) throw std::runtime_error("cannot create output file " + m.pending);
   write_attr_string(m.file, "solver", solver);
@@ -313,8 +316,27 @@ std::unique_ptr<OutputWriter> OutputWriter::reopen(const std::string& path, std:
 
 OutputWriter::~OutputWriter() = default;
 
+std::uint64_t OutputWriter::frame_bytes(std::size_t n, int doubles) {
+  // the data, and the group, datasets and XDMF companion around it
+  return static_cast<std::uint64_t>(n) * static_cast<std::uint64_t>(doubles) * 8u + (64u << 10);
+}
+
+void OutputWriter::require_room(std::uint64_t bytes) {
+  Impl& m = *impl_;
+  try {
+    require_space(m.pending.empty() ? m.path : m.pending, bytes);
+  } catch (const NoSpace& e) {
+    // within the reserve: the file says why it stopped
+    write_attr_string(m.file, "status", to_string(RunStatus::failed));
+    write_attr_string(m.file, "status_message", std::string("no space: ") + e.what());
+    m.flush();
+    throw;
+  }
+}
+
 void OutputWriter::append_series(const SeriesRow& r, const std::vector<double>& extras) {
   Impl& m = *impl_;
+  require_room(m.names.size() * 8u * 2u + (16u << 10));
   const std::size_t n_std = standard_series_names().size();
   if (extras.size() != m.names.size() - n_std)
     throw std::invalid_argument("OutputWriter::append_series: expected " + std::to_string(m.names.size() - n_std) +
@@ -349,6 +371,11 @@ void OutputWriter::append_series(const SeriesRow& r, const std::vector<double>& 
 int OutputWriter::write_frame(double time, long step, std::size_t n, const double* position, const double* velocity,
                               const std::vector<FrameField>& fields) {
   Impl& m = *impl_;
+  {
+    int doubles = 6;
+    for (const auto& f : fields) doubles += f.components;
+    require_room(frame_bytes(n, doubles));
+  }
   const int index = static_cast<int>(m.frames.size());
   const std::string name = "/frames/" + frame_name(index);
   hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);

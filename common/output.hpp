@@ -21,6 +21,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -85,6 +86,15 @@ class OutputWriter {
 
   // Updates steps, particles, wall_clock_seconds (and flushes).
   void update_progress(long steps, long particles, double wall_clock_seconds);
+
+  // Throws NoSpace (common/disk_space.hpp) unless a write of `bytes` more
+  // fits with the reserve kept for the status. append_series and
+  // write_frame ask for their own bytes before writing anything, and on a
+  // refusal set status `failed` with the reason ("no space: ...") before
+  // they throw, so the file keeps its last complete row and frame.
+  void require_room(std::uint64_t bytes);
+  // The bytes write_frame needs for n particles with `doubles` values each.
+  static std::uint64_t frame_bytes(std::size_t n, int doubles);
 
   // Sets status (and any message, stored as attribute `status_message`), flushes.
   void set_status(RunStatus s, const std::string& message = "");

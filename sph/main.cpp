@@ -4,12 +4,14 @@
 // sph --check CASE.toml
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <unistd.h>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "common/case.hpp"
+#include "common/disk_space.hpp"
 #include "common/output.hpp"
 #include "common/output_lock.hpp"
 #include "sph/run.hpp"
@@ -23,6 +25,7 @@ void usage(std::ostream& os) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  collapse::ignore_file_size_signal();   // past `ulimit -f` a write fails and the run says so
   // The machine is often shared (2 cores, several jobs): OpenMP threads that
   // spin at barriers then cost ten times their work. Unless the user chose a
   // policy, run with passive waiting (libgomp reads it at start-up, so the
@@ -124,6 +127,13 @@ int main(int argc, char** argv) {
     std::cerr << ")";
     if (r.status == "completed") std::cerr << ", t_f = " << r.t_f << " s, settled = " << r.settled;
     std::cerr << "\n";
+    if (r.status == "failed") {
+      std::cerr << "sph: error: " << r.message << "; " << output << " keeps its last complete frame: free space and "
+                << (std::filesystem::exists(sph::checkpoint_path(output))
+                        ? "run the same command with --resume to continue from the last checkpoint\n"
+                        : "run the same command again (there is no checkpoint yet: the run starts over)\n");
+      return 74;
+    }
     if (r.status == "diverged") return 3;
     if (r.status == "interrupted") return 130;
   } catch (const std::exception& e) {

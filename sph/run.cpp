@@ -4,12 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
 #include <memory>
 #include <stdexcept>
 
+#include "common/disk_space.hpp"
 #include "common/end_of_run.hpp"
 #include "common/output.hpp"
 #include "common/progress.hpp"
@@ -98,6 +100,11 @@ struct RunCounters {
 
 void write_checkpoint(const std::string& path, const RunCounters& rc, const Solver& s) {
   const std::string tmp = path + ".tmp";
+  // room first (the last checkpoint's size, or 512 bytes a particle): a
+  // checkpoint that cannot be written whole is not started
+  std::error_code ec;
+  const auto last = std::filesystem::file_size(path, ec);
+  collapse::require_space(tmp, ec ? s.size() * 512u + (64u << 10) : last + last / 10 + (64u << 10));
   {
     std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
     os.write(kRunMagic, 8);
@@ -146,16 +153,23 @@ class CaseRun {
     start();
     collapse::install_interrupt_handlers();
     collapse::Progress progress("sph " + c_.name, t_max_);
-    while (rc_.next_out <= n_outputs_max_) {
-      if (!advance()) break;
-      if (opt_.progress) progress.update(solver_.time(), solver_.steps());
-      if (at_output_ && output()) break;
-      if (collapse::interrupt_requested() || (opt_.max_steps >= 0 && solver_.steps() >= opt_.max_steps)) {
-        status_ = "interrupted";
-        message_ = collapse::interrupt_requested() ? "interrupted by signal"
-                                                   : "step limit " + std::to_string(opt_.max_steps) + " reached";
-        break;
+    try {
+      while (rc_.next_out <= n_outputs_max_) {
+        if (!advance()) break;
+        if (opt_.progress) progress.update(solver_.time(), solver_.steps());
+        if (at_output_ && output()) break;
+        if (collapse::interrupt_requested() || (opt_.max_steps >= 0 && solver_.steps() >= opt_.max_steps)) {
+          status_ = "interrupted";
+          message_ = collapse::interrupt_requested() ? "interrupted by signal"
+                                                     : "step limit " + std::to_string(opt_.max_steps) + " reached";
+          break;
+        }
       }
+    } catch (const collapse::NoSpace& e) {
+      // stopped before the write that would not fit: the output keeps its
+      // last complete frame, the checkpoint its last complete state
+      status_ = "failed";
+      message_ = std::string("no space: ") + e.what();
     }
     if (opt_.progress) progress.finish(solver_.time(), solver_.steps());
     finish();
@@ -288,6 +302,8 @@ class CaseRun {
       res_.settled = settled;
       out_->update_progress(solver_.steps(), res_.particles, elapsed());
       out_->set_status(collapse::RunStatus::completed, message_);
+    } else if (status_ == "failed") {
+      out_->set_status(collapse::RunStatus::failed, message_);   // within the space reserve
     } else if (status_ == "diverged") {
       out_->update_progress(solver_.steps(), res_.particles, elapsed());
       out_->set_status(collapse::RunStatus::diverged, message_);

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -21,6 +22,7 @@
 #include "atom.h"
 #include "checkpoint.hpp"
 #include "common/case.hpp"
+#include "common/disk_space.hpp"
 #include "common/end_of_run.hpp"
 #include "common/output.hpp"
 #include "common/output_lock.hpp"
@@ -177,6 +179,7 @@ class CollapseStage {
  private:
   double wall_clearance();
   SeriesRow write_output(bool force_frame);
+  bool room_for_output(bool force_frame, bool ckpt, std::string& message);
   void checkpoint();
   double wall_seconds() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start_).count();
@@ -271,6 +274,34 @@ void CollapseStage::checkpoint() {
   }
 }
 
+// Room for this output (the row, the frame if one is due, the checkpoint if
+// one is due), asked by rank 0 before anything is written and told to every
+// rank, so that all stop together (common/disk_space.hpp). False, with the
+// reason in `message`, when it does not fit: the output keeps its last
+// complete frame, the checkpoint directory its last complete checkpoint.
+bool CollapseStage::room_for_output(bool force_frame, bool ckpt, std::string& message) {
+  int room = 1;
+  if (me_ == 0) {
+    std::uint64_t need = 16u << 10;
+    if (force_frame || (n_out_ % c_.run.frame_every == 0))
+      need += OutputWriter::frame_bytes(static_cast<std::size_t>(particles_), 10);   // x, v, radius, omega
+    if (ckpt) {   // the restart file: as large as the last one (or the packing's), 10 % more
+      std::error_code ec;
+      auto last = std::filesystem::file_size(out_dir_ + "/checkpoint.restart", ec);
+      if (ec) last = std::filesystem::file_size(out_dir_ + "/packing.restart", ec);
+      need += (ec ? static_cast<std::uint64_t>(particles_) * 400u : last + last / 10) + (64u << 10);
+    }
+    try {
+      out_->require_room(need);
+    } catch (const NoSpace& e) {
+      room = 0;
+      message = std::string("no space: ") + e.what();
+    }
+  }
+  MPI_Bcast(&room, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  return room != 0;
+}
+
 // From the packing (or the checkpoint) to t_max or the end of the run.
 RunStatus CollapseStage::run(std::string& message) {
   const double dt = c_.dem.dt;
@@ -304,9 +335,13 @@ RunStatus CollapseStage::run(std::string& message) {
       status = RunStatus::interrupted;
       message = "SIGINT/SIGTERM";
     }
+    const bool ckpt = (c_.run.checkpoint_every > 0 && (n_out_ + 1) % c_.run.checkpoint_every == 0) || stop_now == 2;
+    if (!room_for_output(last || stop_now != 0, ckpt, message)) {
+      status = RunStatus::failed;
+      break;
+    }
     write_output(last || stop_now != 0);
-    if ((c_.run.checkpoint_every > 0 && n_out_ % c_.run.checkpoint_every == 0) || stop_now == 2)
-      checkpoint();
+    if (ckpt) checkpoint();
     if (last || stop_now) break;
   }
   return status;
@@ -435,6 +470,15 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
   std::string message;
   const RunStatus status = stage.run(message);
   stage.finish(status, message);
+  if (status == RunStatus::failed && message.rfind("no space", 0) == 0) {
+    if (me == 0)
+      std::cerr << COLLAPSE_PROGRAM ": error: " << message << "; " << out_dir
+                << "/dem.h5 keeps its last complete frame: free space and "
+                << (std::filesystem::exists(out_dir + "/checkpoint.restart")
+                        ? "run the same command with -resume to continue from the last checkpoint\n"
+                        : "run the same command again (there is no checkpoint yet: the collapse starts over)\n");
+    return 74;
+  }
   return status == RunStatus::completed ? 0 : 1;
 }
 

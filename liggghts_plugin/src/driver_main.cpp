@@ -19,6 +19,7 @@
 
 #include "collapse_run.hpp"
 #include "common/case.hpp"
+#include "common/disk_space.hpp"
 #include "input.h"
 #include "lammps.h"
 #include "register_styles.h"
@@ -30,6 +31,7 @@
 #define COLLAPSE_PROGRAM COLLAPSE_ENGINE "-collapse"
 
 int main(int argc, char** argv) {
+  collapse::ignore_file_size_signal();   // past `ulimit -f` a write fails and the run says so
   if (argc >= 2 && std::strcmp(argv[1], "--check") == 0) {
     if (argc != 3) {
       fprintf(stderr, "usage: " COLLAPSE_PROGRAM " --check CASE.toml\n");
