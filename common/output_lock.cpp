@@ -72,6 +72,7 @@ OutputLock::OutputLock(const std::string& output) : path_(output + ".lock") {
   const std::string line = host_name() + " " + std::to_string(getpid()) + " " + utc_now() + "\n";
   if (ftruncate(fd_, 0) != 0 || pwrite(fd_, line.data(), line.size(), 0) != static_cast<ssize_t>(line.size())) {
     const int e = errno;
+    ::unlink(path_.c_str());   // held by us: no empty lock file is left behind (full disk)
     ::close(fd_);
     fd_ = -1;
     throw std::runtime_error(path_ + ": cannot write the output's lock: " + std::strerror(e));
