@@ -24,3 +24,14 @@ def build_dir() -> Path:
 @pytest.fixture(scope="session")
 def bin_dir() -> Path:
     return BUILD_DIR / "bin"
+
+
+def load_script(name):
+    """One of scripts/ (no .py suffix) imported as a module, for its functions."""
+    import importlib.machinery
+    import importlib.util
+    loader = importlib.machinery.SourceFileLoader(name, str(SOURCE_DIR / "scripts" / name))
+    spec = importlib.util.spec_from_loader(name, loader)
+    mod = importlib.util.module_from_spec(spec)
+    loader.exec_module(mod)
+    return mod

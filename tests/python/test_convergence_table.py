@@ -2,23 +2,17 @@
 """scripts/convergence's lever table: the DEM noise floor is the scatter of
 the seed ladder, and a lever's change is marked unresolved ("~") exactly
 when it is below 2 sqrt(2) sigma (the scatter of a difference of two runs)."""
-import importlib.machinery
-import importlib.util
 import math
 from pathlib import Path
 
 import pytest
 
-from conftest import SOURCE_DIR
+from conftest import SOURCE_DIR, load_script
 from collapse.case import load_case
 
 
 def _convergence():
-    loader = importlib.machinery.SourceFileLoader("convergence", str(SOURCE_DIR / "scripts" / "convergence"))
-    spec = importlib.util.spec_from_loader("convergence", loader)
-    mod = importlib.util.module_from_spec(spec)
-    loader.exec_module(mod)
-    return mod
+    return load_script("convergence")
 
 
 def _row(lever, value, reference, steps, dE, **other):

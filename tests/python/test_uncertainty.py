@@ -5,25 +5,19 @@ unequal ratios, a ladder that is not monotone falls back to the two-rung
 index, a resolution ladder's metrics are taken at one threshold, the parts
 combine in quadrature, and a finding is holds / fails / undecided by its
 margin against 2u."""
-import importlib.machinery
-import importlib.util
 import json
 import math
 
 import pytest
 
-from conftest import SOURCE_DIR
+from conftest import SOURCE_DIR, load_script
 from fake_run import write_fake_run
 from collapse import uncertainty as U
 from collapse.metrics import run_metrics
 
 
 def _convergence():
-    loader = importlib.machinery.SourceFileLoader("convergence", str(SOURCE_DIR / "scripts" / "convergence"))
-    spec = importlib.util.spec_from_loader("convergence", loader)
-    mod = importlib.util.module_from_spec(spec)
-    loader.exec_module(mod)
-    return mod
+    return load_script("convergence")
 
 
 @pytest.mark.parametrize("p", [0.7, 1.0, 1.5, 2.0])

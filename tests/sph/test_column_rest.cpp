@@ -94,21 +94,16 @@ dx = 7.1e-4
 // a = 0.55 (h_i/dx = 4.4) the lattice has 4 layers (its top 4 dx = 0.909 h_i),
 // and the top layer carries half a layer's weight, -rho g dx/2, not
 // rho g (h_i - z).
+namespace {
+// the a = 0.55 column of the paper at lattice spacing dx
+collapse::Case short_column(const std::string& dx) {
+  return sph_test::make_case("name = \"top\"\ngravity = 9.81\n[geometry]\nr_i = 5.68e-3\naspect_ratio = 0.55\n"
+                             "[wall]\nspeed = 0.0\n[run]\nt_max = 0.01\noutput_interval = 0.001\n[sph]\ndx = " + dx + "\n");
+}
+}  // namespace
+
 TEST(ColumnAtRest, InitialStressOfTheLatticesColumn) {
-  const collapse::Case c = sph_test::make_case(R"(
-name = "top"
-gravity = 9.81
-[geometry]
-r_i = 5.68e-3
-aspect_ratio = 0.55
-[wall]
-speed = 0.0
-[run]
-t_max = 0.01
-output_interval = 0.001
-[sph]
-dx = 7.1e-4
-)");
+  const collapse::Case c = short_column("7.1e-4");
   const double dx = c.sph.dx, rho = c.sph.density, g = c.gravity;
   ASSERT_NEAR(c.geometry.h_i / dx, 4.4, 1e-12);
   EXPECT_EQ(collapse::sph_lattice_layers(c.geometry.h_i, dx), 4);
@@ -122,20 +117,7 @@ dx = 7.1e-4
     const double expect = -rho * g * (4 * dx - pos[3 * i + 2]);
     ASSERT_NEAR(sig[6 * i + 2], expect, 1e-9 * rho * g * dx) << "particle " << i;
   }
-  // a whole number of layers: the lattice's column is the nominal one
-  const collapse::Case d = sph_test::make_case(R"(
-name = "top6"
-gravity = 9.81
-[geometry]
-r_i = 5.68e-3
-aspect_ratio = 0.55
-[wall]
-speed = 0.0
-[run]
-t_max = 0.01
-output_interval = 0.001
-[sph]
-dx = 5.206666666666667e-4
-)");
+  // a whole number of layers (h_i/dx = 6): the lattice's column is the nominal one
+  const collapse::Case d = short_column("5.206666666666667e-4");
   EXPECT_NEAR(d.sph.column_top / d.geometry.h_i, 1.0, 1e-12);
 }
