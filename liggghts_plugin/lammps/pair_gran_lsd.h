@@ -23,6 +23,7 @@
 
 #include "contact/energy_budget.hpp"
 #include "contact/linear_spring_dashpot.hpp"
+#include "contact/pair_loop.hpp"
 #include "contact/pair_options.hpp"
 #include "pair_gran_hooke_history.h"
 

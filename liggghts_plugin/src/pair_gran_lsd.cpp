@@ -16,11 +16,9 @@
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
+#include "engine/pair_view.h"
 
 namespace LAMMPS_NS {
-
-using collapse::contact::ContactKinematics;
-using collapse::contact::ContactResult;
 
 template <class Tally>
 PairGranLSD<Tally>::PairGranLSD(LAMMPS* lmp) : PairGranLSDBase(lmp) {}
@@ -95,128 +93,29 @@ void PairGranLSD<Tally>::compute_force(int eflag, int vflag, int addflag) {
   if (eflag || vflag) ev_setup(eflag, vflag);
   else evflag = vflag_fdotr = 0;
 
-  double** x = atom->x;
-  double** v = atom->v;
-  double** f = atom->f;
-  double** omega = atom->omega;
-  double** torque = atom->torque;
-  double* radius = atom->radius;
-  double* rmass = atom->rmass;
-  double* mass = atom->mass;
-  int* type = atom->type;
-  int* mask = atom->mask;
-  const int nlocal = atom->nlocal;
-  const int newton_pair = force->newton_pair;
-
-  const int inum = list->inum;
-  int* ilist = list->ilist;
-  int* numneigh = list->numneigh;
-  int** firstneigh = list->firstneigh;
-  int** first_contact_flag = listgranhistory ? listgranhistory->firstneigh : nullptr;
-  double** first_contact_hist = listgranhistory ? listgranhistory->firstdouble : nullptr;
-  const int dn = dnum();
-  const int freeze_bit = freeze_group_bit();
-  const bool cflag = computeflag();
-  const bool update_history = cflag && shearupdate();
-  const double dtv = update->dt;
+  // the loop is contact/pair_loop.hpp's; here LIGGGHTS' arrays and conventions
+  collapse::contact::PairLoopView d = collapse::engine::pair_view(lmp, list, NEIGHMASK);
+  d.mass = atom->mass;   // when the atoms have no per-atom mass
+  d.type = atom->type;
+  d.mass_override = fr_pair() ? mr_pair() : nullptr;   // fix rigid's masses
+  d.freeze_bit = freeze_group_bit();
+  d.contact_flag = listgranhistory ? listgranhistory->firstneigh : nullptr;
+  d.history = listgranhistory ? listgranhistory->firstdouble : nullptr;
+  d.stride = dnum();
+  d.offset = history_offset_;
+  d.size = history_size_;
+  d.clear_only_flagged = true;
+  d.keep_history = keep_history_;
+  d.lever_contact = true;
+  d.apply = computeflag();
+  d.update_history = d.apply && shearupdate();
+  d.virial = evflag;
 
   if (Tally::enabled) tally_.reset_elastic();
-
-  double cached_meff = -1, cached_gamma = 0;
-  ContactKinematics k;
-  ContactResult res;
-  const bool rolling = law_.rolling.enabled;
-  double cached_ri = -1, cached_rj = -1, cached_mi = -1, cached_mj = -1;  // of k.rolling
-  const int nh = history_size_;
-
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
-    const double radi = radius[i];
-    int* const cflags = first_contact_flag ? first_contact_flag[i] : nullptr;
-    double* const hist = first_contact_hist ? first_contact_hist[i] : nullptr;
-    int* const jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double delx = xi - x[j][0];
-      const double dely = yi - x[j][1];
-      const double delz = zi - x[j][2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      const double radj = radius[j];
-      const double radsum = radi + radj;
-      double* const shear = hist ? &hist[dn * jj + history_offset_] : nullptr;
-
-      if (rsq >= radsum * radsum) {
-        if (!keep_history_ && cflags && cflags[jj]) {
-          cflags[jj] = 0;
-          for (int q = 0; q < nh; ++q) shear[q] = 0.0;
-        }
-        continue;
-      }
-      if (cflags) cflags[jj] = 1;
-
-      const double r = std::sqrt(rsq);
-      const double rinv = 1.0 / r;
-      k.en[0] = delx * rinv;
-      k.en[1] = dely * rinv;
-      k.en[2] = delz * rinv;
-      k.deltan = radsum - r;
-      k.vrel[0] = v[i][0] - v[j][0];
-      k.vrel[1] = v[i][1] - v[j][1];
-      k.vrel[2] = v[i][2] - v[j][2];
-      k.omega_i[0] = omega[i][0]; k.omega_i[1] = omega[i][1]; k.omega_i[2] = omega[i][2];
-      k.omega_j[0] = omega[j][0]; k.omega_j[1] = omega[j][1]; k.omega_j[2] = omega[j][2];
-      k.cri = radi - 0.5 * k.deltan;
-      k.crj = radj - 0.5 * k.deltan;
-
-      double mi, mj;
-      if (rmass) { mi = rmass[i]; mj = rmass[j]; }
-      else { mi = mass[type[i]]; mj = mass[type[j]]; }
-      if (fr_pair()) {
-        const double* mr = mr_pair();
-        if (mr[i] > 0.0) mi = mr[i];
-        if (mr[j] > 0.0) mj = mr[j];
-      }
-      double meff = mi * mj / (mi + mj);
-      if (mask[i] & freeze_bit) meff = mj;
-      if (mask[j] & freeze_bit) meff = mi;
-      k.meff = meff;
-      if (rolling && (radi != cached_ri || radj != cached_rj || mi != cached_mi || mj != cached_mj)) {
-        cached_ri = radi, cached_rj = radj, cached_mi = mi, cached_mj = mj;
-        k.rolling = law_.rolling.constants(law_.normal.kn, radi * radj / radsum,
-                                           collapse::contact::rolling_inertia(mi, radi, mj, radj));
-      }
-      if (meff != cached_meff) {
-        cached_meff = meff;
-        cached_gamma = law_.damping.gamma(meff);
-      }
-
-      const double weight = (j < nlocal) ? 1.0 : 0.5;
-      law_.compute(k, cached_gamma, shear, dtv, update_history, res, tally_, weight);
-
-      if (cflag) {
-        f[i][0] += res.F[0];
-        f[i][1] += res.F[1];
-        f[i][2] += res.F[2];
-        torque[i][0] += res.torque_i[0];
-        torque[i][1] += res.torque_i[1];
-        torque[i][2] += res.torque_i[2];
-        if (newton_pair || j < nlocal) {
-          f[j][0] -= res.F[0];
-          f[j][1] -= res.F[1];
-          f[j][2] -= res.F[2];
-          torque[j][0] += res.torque_j[0];
-          torque[j][1] += res.torque_j[1];
-          torque[j][2] += res.torque_j[2];
-        }
-      }
-      if (evflag)
-        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, res.F[0], res.F[1], res.F[2], delx,
-                     dely, delz);
-    }
-  }
+  const int nlocal = d.nlocal, newton_pair = d.newton_pair;
+  collapse::contact::pair_loop(d, law_, tally_, [&](int i, int j, const double* F, double dx, double dy, double dz) {
+    ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, F[0], F[1], F[2], dx, dy, dz);
+  });
 }
 
 template class PairGranLSD<collapse::contact::EnergyTally>;

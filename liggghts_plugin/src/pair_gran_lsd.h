@@ -21,6 +21,7 @@
 #include "contact/energy_budget.hpp"
 #include "pair_gran.h"
 #include "contact/linear_spring_dashpot.hpp"
+#include "contact/pair_loop.hpp"
 #include "contact/pair_options.hpp"
 
 namespace LAMMPS_NS {

@@ -1,0 +1,176 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+//
+// The pair loop of the linear spring-dashpot law, written once for both
+// engines. Over a half neighbour list (newton_pair off in LIGGGHTS, on or
+// off in LAMMPS), for every pair that touches: the contact kinematics once
+// (unit normal, overlap, relative velocity, lever arms to the contact
+// point, effective mass), the law (contact/linear_spring_dashpot.hpp) with
+// its history and tallies, and the force and torque on both grains. A pair
+// that has come apart loses its history.
+//
+// Each engine's pair style (liggghts_plugin/src/pair_gran_lsd.cpp,
+// liggghts_plugin/lammps/pair_gran_lsd.cpp) only fills a PairLoopView with
+// its own arrays and conventions and hands over its virial tally; the
+// arithmetic is this file's, so both engines do the same operations in the
+// same order.
+#pragma once
+
+#include <cmath>
+
+#include "contact/linear_spring_dashpot.hpp"
+#include "contact/rolling_resistance_epsd_ai2011.hpp"
+
+namespace collapse {
+namespace contact {
+
+// What the loop reads and writes, as the engine holds it.
+struct PairLoopView {
+  // per atom
+  double** x = nullptr;
+  double** v = nullptr;
+  double** f = nullptr;
+  double** omega = nullptr;
+  double** torque = nullptr;
+  const double* radius = nullptr;
+  const double* rmass = nullptr;          // per-atom mass; nullptr: mass[type]
+  const double* mass = nullptr;           // per type
+  const int* type = nullptr;
+  const double* mass_override = nullptr;  // a value > 0 replaces the mass (LIGGGHTS' rigid bodies); may be nullptr
+  const int* mask = nullptr;
+  int freeze_bit = 0;                     // a frozen grain counts as infinitely heavy
+  int nlocal = 0;
+  bool newton_pair = false;
+  // the half neighbour list; the engine's NEIGHMASK strips its special bits
+  int inum = 0;
+  const int* ilist = nullptr;
+  const int* numneigh = nullptr;
+  int* const* firstneigh = nullptr;
+  int neighmask = 0;
+  // contact flags and history per i (nullptr: none); the history of the
+  // jj-th neighbour of i is history[i][stride jj + offset], `size` values
+  int* const* contact_flag = nullptr;
+  double* const* history = nullptr;
+  int stride = 0, offset = 0, size = 0;
+  // a pair out of contact: clear its history (and flag) only when its flag
+  // was set (LIGGGHTS' fix contacthistory), or always (LAMMPS' touch array)
+  bool clear_only_flagged = false;
+  bool keep_history = false;  // LIGGGHTS' option: a pair out of contact keeps its history
+  bool lever_contact = true;  // lever arm r - delta/2 (else r)
+  bool apply = true;          // add forces and torques (LIGGGHTS' computeflag)
+  bool update_history = true;
+  double dt = 0;
+  bool virial = false;        // call the engine's virial tally
+};
+
+// `tally_virial(i, j, F, delx, dely, delz)` is the engine's ev_tally_xyz.
+template <class Tally, class VirialTally>
+void pair_loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, VirialTally&& tally_virial) {
+  double cached_meff = -1, cached_gamma = 0;
+  ContactKinematics k;
+  ContactResult res;
+  const bool rolling = law.rolling.enabled;
+  double cached_ri = -1, cached_rj = -1, cached_mi = -1, cached_mj = -1;  // of k.rolling
+  const int nh = d.size;
+  double** const x = d.x;
+  double** const v = d.v;
+  double** const omega = d.omega;
+
+  for (int ii = 0; ii < d.inum; ii++) {
+    const int i = d.ilist[ii];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    const double radi = d.radius[i];
+    int* const cflags = d.contact_flag ? d.contact_flag[i] : nullptr;
+    double* const hist = d.history ? d.history[i] : nullptr;
+    const int* const jlist = d.firstneigh[i];
+    const int jnum = d.numneigh[i];
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & d.neighmask;
+      const double delx = xi - x[j][0];
+      const double dely = yi - x[j][1];
+      const double delz = zi - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const double radj = d.radius[j];
+      const double radsum = radi + radj;
+      double* const shear = hist ? &hist[d.stride * jj + d.offset] : nullptr;
+
+      if (rsq >= radsum * radsum) {
+        if (!d.keep_history && cflags && (cflags[jj] || !d.clear_only_flagged)) {
+          cflags[jj] = 0;
+          for (int q = 0; q < nh; ++q) shear[q] = 0.0;
+        }
+        continue;
+      }
+      if (cflags) cflags[jj] = 1;
+
+      const double r = std::sqrt(rsq);
+      const double rinv = 1.0 / r;
+      k.en[0] = delx * rinv;
+      k.en[1] = dely * rinv;
+      k.en[2] = delz * rinv;
+      k.deltan = radsum - r;
+      k.vrel[0] = v[i][0] - v[j][0];
+      k.vrel[1] = v[i][1] - v[j][1];
+      k.vrel[2] = v[i][2] - v[j][2];
+      k.omega_i[0] = omega[i][0]; k.omega_i[1] = omega[i][1]; k.omega_i[2] = omega[i][2];
+      k.omega_j[0] = omega[j][0]; k.omega_j[1] = omega[j][1]; k.omega_j[2] = omega[j][2];
+      if (d.lever_contact) {
+        k.cri = radi - 0.5 * k.deltan;
+        k.crj = radj - 0.5 * k.deltan;
+      } else {
+        k.cri = radi;
+        k.crj = radj;
+      }
+
+      double mi, mj;
+      if (d.rmass) { mi = d.rmass[i]; mj = d.rmass[j]; }
+      else { mi = d.mass[d.type[i]]; mj = d.mass[d.type[j]]; }
+      if (d.mass_override) {
+        if (d.mass_override[i] > 0.0) mi = d.mass_override[i];
+        if (d.mass_override[j] > 0.0) mj = d.mass_override[j];
+      }
+      double meff = mi * mj / (mi + mj);
+      if (d.mask[i] & d.freeze_bit) meff = mj;
+      if (d.mask[j] & d.freeze_bit) meff = mi;
+      k.meff = meff;
+      if (rolling && (radi != cached_ri || radj != cached_rj || mi != cached_mi || mj != cached_mj)) {
+        cached_ri = radi, cached_rj = radj, cached_mi = mi, cached_mj = mj;
+        k.rolling = law.rolling.constants(law.normal.kn, radi * radj / radsum, rolling_inertia(mi, radi, mj, radj));
+      }
+      if (meff != cached_meff) {
+        cached_meff = meff;
+        cached_gamma = law.damping.gamma(meff);
+      }
+
+      // a pair across a process boundary with newton off is computed on both
+      const bool owns_j = d.newton_pair || j < d.nlocal;
+      const double weight = owns_j ? 1.0 : 0.5;
+      law.compute(k, cached_gamma, shear, d.dt, d.update_history, res, tally, weight);
+
+      if (d.apply) {
+        double* const fi = d.f[i];
+        double* const ti = d.torque[i];
+        fi[0] += res.F[0];
+        fi[1] += res.F[1];
+        fi[2] += res.F[2];
+        ti[0] += res.torque_i[0];
+        ti[1] += res.torque_i[1];
+        ti[2] += res.torque_i[2];
+        if (owns_j) {
+          double* const fj = d.f[j];
+          double* const tj = d.torque[j];
+          fj[0] -= res.F[0];
+          fj[1] -= res.F[1];
+          fj[2] -= res.F[2];
+          tj[0] += res.torque_j[0];
+          tj[1] += res.torque_j[1];
+          tj[2] += res.torque_j[2];
+        }
+      }
+      if (d.virial) tally_virial(i, j, res.F, delx, dely, delz);
+    }
+  }
+}
+
+}  // namespace contact
+}  // namespace collapse
