@@ -412,7 +412,7 @@ double available_memory_bytes() {
 double p_wave_speed(double K, double G, double rho) { return std::sqrt((K + 4.0 * G / 3.0) / rho); }
 
 double pfc_auto_timestep(double mass, double radius, double kn, double ks) {
-  const double inertia = 0.4 * mass * radius * radius;
+  const double inertia = formulas::sphere_inertia(mass, radius);
   const double t_tran = std::sqrt(mass / (kPfcCoordination * kn));
   const double t_rot = std::sqrt(inertia / (kPfcCoordination * ks * radius * radius));
   return kPfcSafetyFactor * std::min(t_tran, t_rot);

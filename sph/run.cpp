@@ -13,6 +13,7 @@
 
 #include "common/disk_space.hpp"
 #include "common/end_of_run.hpp"
+#include "common/formulas.hpp"
 #include "common/output.hpp"
 #include "common/progress.hpp"
 
@@ -61,7 +62,7 @@ SolverParams solver_params(const collapse::Case& c, int threads) {
   w.z_max = c.wall.height;
   w.rho0 = s.density;
   w.K = s.bulk_modulus;
-  w.K0 = 1.0 - std::sin(s.friction_angle * M_PI / 180.0);
+  w.K0 = collapse::formulas::earth_pressure_at_rest_jaky(s.friction_angle);
   w.gravity = c.gravity;
   w.h_i = s.column_top;   // the lattice's column: its lateral stress ends at its top
   return p;
@@ -69,7 +70,7 @@ SolverParams solver_params(const collapse::Case& c, int threads) {
 
 void initial_state(const collapse::Case& c, std::vector<double>& pos, std::vector<double>& sig) {
   const auto pts = collapse::sph_lattice(c.geometry.r_i, c.geometry.h_i, c.sph.dx);
-  const double K0 = 1.0 - std::sin(c.sph.friction_angle * M_PI / 180.0);
+  const double K0 = collapse::formulas::earth_pressure_at_rest_jaky(c.sph.friction_angle);
   pos.resize(3 * pts.size());
   sig.assign(6 * pts.size(), 0.0);
   for (std::size_t i = 0; i < pts.size(); ++i) {

@@ -32,6 +32,7 @@
 // also count the kick's own discretisation energy.
 #pragma once
 
+#include "common/formulas.hpp"
 #include "contact/rotational_resistance.hpp"
 
 namespace collapse {
@@ -47,7 +48,7 @@ double rotational_resistance_loop(int n, double** omega, double** torque, const 
   double removed = 0;
   for (int i = 0; i < n; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double inertia = 0.4 * rmass[i] * radius[i] * radius[i];
+    const double inertia = formulas::sphere_inertia(rmass[i], radius[i]);
     if (Exact) {
       // omega holds the half kick: the spin before it is omega - eps
       double start[3], eps[3];

@@ -22,7 +22,7 @@ endif()
 
 add_executable(test_dem_rotational_resistance_rate test_rotational_resistance_rate.cpp)
 target_link_libraries(test_dem_rotational_resistance_rate PRIVATE GTest::gtest_main)
-target_include_directories(test_dem_rotational_resistance_rate PRIVATE ${PROJECT_SOURCE_DIR}/liggghts_plugin)
+target_include_directories(test_dem_rotational_resistance_rate PRIVATE ${PROJECT_SOURCE_DIR}/liggghts_plugin ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(test_dem_rotational_resistance_rate TEST_PREFIX dem.rotres. PROPERTIES LABELS dem)
 
 add_executable(test_dem_rolling_resistance_epsd test_rolling_resistance_epsd.cpp)
