@@ -87,12 +87,13 @@ def richardson(h, f):
 
     h, f: the rungs' spacings and values (any order, at least two). Returns
     dict(order, extrapolated, converged, monotone, error(h) -> relative
-    discretisation uncertainty of the rung at h (GCI), rungs)."""
+    discretisation uncertainty of the rung at h (GCI), spacing_for(tol) ->
+    the spacing whose GCI is tol, rungs)."""
     pts = sorted((float(x), float(y)) for x, y in zip(h, f) if math.isfinite(y))
     hs, fs = [p[0] for p in pts], [p[1] for p in pts]
     d = [b - a for a, b in zip(fs, fs[1:])]
     monotone = len(d) >= 1 and all(x != 0 for x in d) and len({x > 0 for x in d}) == 1
-    p, f_inf = math.nan, math.nan
+    p, f_inf, C = math.nan, math.nan, math.nan
     if len(pts) >= 3:
         p = observed_order(hs[:3], fs[:3])
         if math.isfinite(p):
@@ -113,8 +114,14 @@ def richardson(h, f):
         r = hs[coarse] / hs[fine]
         return GCI_SAFETY_2 * abs(fs[fine] - fs[coarse]) / (r - 1) / abs(fs[fine]) if fs[fine] else math.nan
 
+    def spacing_for(tol):
+        """The spacing whose GCI is `tol` (converged ladders only, else NaN)."""
+        if not converged or C == 0:
+            return math.inf if converged else math.nan
+        return (tol * abs(f_inf) / (GCI_SAFETY_3 * abs(C))) ** (1.0 / p)
+
     return {"order": p, "extrapolated": f_inf, "converged": converged, "monotone": monotone,
-            "error": error, "rungs": list(zip(hs, fs))}
+            "error": error, "spacing_for": spacing_for, "rungs": list(zip(hs, fs))}
 
 
 # ------------------------------------------------------------ noise, combination

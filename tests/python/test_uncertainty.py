@@ -31,6 +31,9 @@ def test_richardson_recovers_a_known_order(p):
     assert r["converged"] and r["monotone"]
     # the GCI of a rung: 1.25 |f(h) - f_inf| / |f_inf|
     assert r["error"](0.55) == pytest.approx(1.25 * C * 0.55 ** p / f_inf, rel=1e-9)
+    # the spacing whose GCI is 2 %
+    h2 = r["spacing_for"](0.02)
+    assert 1.25 * C * h2 ** p / f_inf == pytest.approx(0.02, rel=1e-9)
 
 
 def test_a_ladder_that_is_not_monotone_is_not_converged():
@@ -107,3 +110,33 @@ def test_a_resolution_rung_must_keep_the_column_height(tmp_path):
         conv.main([str(case), "--solvers", "sph", "--levers", "resolution",
                    "--rungs", "sph:resolution=0.001", "--uncertainty", "none", "--results", str(tmp_path)])
     assert not list(tmp_path.glob("*/runs"))   # refused before any run
+
+
+def test_a_study_writes_the_discretisation_part_and_its_table(tmp_path):
+    """A resolution ladder of known order through scripts/convergence's
+    tables: the order, the extrapolated value, the case rung's GCI and the
+    spacing for 2 % are in levers.md's table and in the uncertainty part."""
+    from collapse.case import load_case
+    conv = _convergence()
+    case = load_case(SOURCE_DIR / "cases" / "paper" / "a0.55.toml")
+    h_i, own = case["geometry"]["h_i"], case["sph"]["dx"]
+    values = [h_i / 4, own, h_i / 8]
+    lad = {"sph": {"resolution": ("sph.dx", values, "min")}}
+    C = 0.06 / own ** 1.5       # 5 % above f_inf at the case rung
+    rows = []
+    for h in values:
+        r = {"solver": "sph", "lever": "resolution", "value": h, "reference": h == min(values),
+             "runout_threshold": h_i / 4, "steps": 1.0, "wall_clock_seconds": 1.0}
+        for m in conv.METRICS:
+            r[m] = 1.2 + C * h ** 1.5    # f_inf 1.2, p 1.5
+        rows.append(r)
+    text = conv.discretisation_table(rows, case, lad)
+    assert "| r_f/r_i | 1.50 | 1.2 |" in text and "yes |" in text
+    parts = conv.uncertainty_parts(rows, case, lad, "sph")
+    d = parts["discretisation"]
+    assert d["order"]["rf_over_ri"] == pytest.approx(1.5, rel=1e-6)
+    assert d["relative"]["rf_over_ri"] == pytest.approx(1.25 * 0.06 / 1.2, rel=1e-6)
+    assert d["runout_threshold"] == h_i / 4
+    h2 = (0.02 * 1.2 / (1.25 * C)) ** (1 / 1.5)
+    assert h2 < own
+    assert f"| {case['geometry']['r_i'] / h2:.3g} | {(own / h2) ** 4:.3g} x |" in text
