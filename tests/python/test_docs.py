@@ -33,3 +33,34 @@ def test_named_files_exist():
             if "/" in p and not exists(doc, p):
                 missing.append("%s: %s" % (doc.relative_to(ROOT), p))
     assert not missing, "documents name files that are not in the repository:\n" + "\n".join(missing)
+
+
+# a code name in backticks (a function, type or Class::member), and a file
+IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(?:::[A-Za-z_][A-Za-z0-9_]*)*$")
+FILE = re.compile(r"^[A-Za-z0-9_\-/.]+\.(?:cpp|hpp|h|py|toml|in)$")
+
+
+def test_architecture_names_code_that_exists():
+    """Every function or type a row of docs/architecture.md names is in the
+    files that row names (a bare file name is in the folder of the file
+    named before it)."""
+    stale = []
+    for line in (DOCS / "architecture.md").read_text().splitlines():
+        if not line.startswith("|") or line.startswith("|---"):
+            continue
+        ticks = re.findall(r"`([^`]+)`", line)
+        files, folder = [], ROOT
+        for t in ticks:
+            if FILE.match(t):
+                if "/" in t:
+                    folder = (ROOT / t).parent
+                files.append(ROOT / t if "/" in t else folder / t)
+        if not files:
+            continue
+        text = "\n".join(p.read_text() for p in files if p.exists())
+        for t in ticks:
+            if FILE.match(t) or not IDENT.match(t):
+                continue
+            if not all(re.search(r"\b%s\b" % re.escape(part), text) for part in t.split("::")):
+                stale.append(f"{t} (not in {', '.join(str(p.relative_to(ROOT)) for p in files)})")
+    assert not stale, "docs/architecture.md names code that is not where it says:\n" + "\n".join(stale)
