@@ -62,18 +62,74 @@ struct PairLoopView {
   bool virial = false;        // call the engine's virial tally
 };
 
+namespace pair_loop_detail {
+
+// The kinematics of the touching pair (i, j) at centre distance r.
+inline void kinematics(const PairLoopView& d, int i, int j, double delx, double dely, double delz, double r,
+                       double radsum, ContactKinematics& k) {
+  const double rinv = 1.0 / r;
+  k.en[0] = delx * rinv;
+  k.en[1] = dely * rinv;
+  k.en[2] = delz * rinv;
+  k.deltan = radsum - r;
+  k.vrel[0] = d.v[i][0] - d.v[j][0];
+  k.vrel[1] = d.v[i][1] - d.v[j][1];
+  k.vrel[2] = d.v[i][2] - d.v[j][2];
+  k.omega_i[0] = d.omega[i][0]; k.omega_i[1] = d.omega[i][1]; k.omega_i[2] = d.omega[i][2];
+  k.omega_j[0] = d.omega[j][0]; k.omega_j[1] = d.omega[j][1]; k.omega_j[2] = d.omega[j][2];
+  if (d.lever_contact) {
+    k.cri = d.radius[i] - 0.5 * k.deltan;
+    k.crj = d.radius[j] - 0.5 * k.deltan;
+  } else {
+    k.cri = d.radius[i];
+    k.crj = d.radius[j];
+  }
+}
+
+// The grains' masses, the engine's way (per atom or per type, overridden by
+// rigid bodies).
+inline void masses(const PairLoopView& d, int i, int j, double& mi, double& mj) {
+  if (d.rmass) { mi = d.rmass[i]; mj = d.rmass[j]; }
+  else { mi = d.mass[d.type[i]]; mj = d.mass[d.type[j]]; }
+  if (d.mass_override) {
+    if (d.mass_override[i] > 0.0) mi = d.mass_override[i];
+    if (d.mass_override[j] > 0.0) mj = d.mass_override[j];
+  }
+}
+
+// Force and torque on i, and on j when this process owns its update.
+inline void add_forces(const PairLoopView& d, int i, int j, bool owns_j, const ContactResult& res) {
+  double* const fi = d.f[i];
+  double* const ti = d.torque[i];
+  fi[0] += res.F[0];
+  fi[1] += res.F[1];
+  fi[2] += res.F[2];
+  ti[0] += res.torque_i[0];
+  ti[1] += res.torque_i[1];
+  ti[2] += res.torque_i[2];
+  if (!owns_j) return;
+  double* const fj = d.f[j];
+  double* const tj = d.torque[j];
+  fj[0] -= res.F[0];
+  fj[1] -= res.F[1];
+  fj[2] -= res.F[2];
+  tj[0] += res.torque_j[0];
+  tj[1] += res.torque_j[1];
+  tj[2] += res.torque_j[2];
+}
+
+}  // namespace pair_loop_detail
+
 // `tally_virial(i, j, F, delx, dely, delz)` is the engine's ev_tally_xyz.
 template <class Tally, class VirialTally>
 void pair_loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, VirialTally&& tally_virial) {
+  namespace pl = pair_loop_detail;
   double cached_meff = -1, cached_gamma = 0;
   ContactKinematics k;
   ContactResult res;
   const bool rolling = law.rolling.enabled;
   double cached_ri = -1, cached_rj = -1, cached_mi = -1, cached_mj = -1;  // of k.rolling
-  const int nh = d.size;
   double** const x = d.x;
-  double** const v = d.v;
-  double** const omega = d.omega;
 
   for (int ii = 0; ii < d.inum; ii++) {
     const int i = d.ilist[ii];
@@ -94,41 +150,18 @@ void pair_loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tal
       const double radsum = radi + radj;
       double* const shear = hist ? &hist[d.stride * jj + d.offset] : nullptr;
 
-      if (rsq >= radsum * radsum) {
+      if (rsq >= radsum * radsum) {  // apart: the pair forgets its history
         if (!d.keep_history && cflags && (cflags[jj] || !d.clear_only_flagged)) {
           cflags[jj] = 0;
-          for (int q = 0; q < nh; ++q) shear[q] = 0.0;
+          for (int q = 0; q < d.size; ++q) shear[q] = 0.0;
         }
         continue;
       }
       if (cflags) cflags[jj] = 1;
 
-      const double r = std::sqrt(rsq);
-      const double rinv = 1.0 / r;
-      k.en[0] = delx * rinv;
-      k.en[1] = dely * rinv;
-      k.en[2] = delz * rinv;
-      k.deltan = radsum - r;
-      k.vrel[0] = v[i][0] - v[j][0];
-      k.vrel[1] = v[i][1] - v[j][1];
-      k.vrel[2] = v[i][2] - v[j][2];
-      k.omega_i[0] = omega[i][0]; k.omega_i[1] = omega[i][1]; k.omega_i[2] = omega[i][2];
-      k.omega_j[0] = omega[j][0]; k.omega_j[1] = omega[j][1]; k.omega_j[2] = omega[j][2];
-      if (d.lever_contact) {
-        k.cri = radi - 0.5 * k.deltan;
-        k.crj = radj - 0.5 * k.deltan;
-      } else {
-        k.cri = radi;
-        k.crj = radj;
-      }
-
+      pl::kinematics(d, i, j, delx, dely, delz, std::sqrt(rsq), radsum, k);
       double mi, mj;
-      if (d.rmass) { mi = d.rmass[i]; mj = d.rmass[j]; }
-      else { mi = d.mass[d.type[i]]; mj = d.mass[d.type[j]]; }
-      if (d.mass_override) {
-        if (d.mass_override[i] > 0.0) mi = d.mass_override[i];
-        if (d.mass_override[j] > 0.0) mj = d.mass_override[j];
-      }
+      pl::masses(d, i, j, mi, mj);
       double meff = mi * mj / (mi + mj);
       if (d.mask[i] & d.freeze_bit) meff = mj;
       if (d.mask[j] & d.freeze_bit) meff = mi;
@@ -144,29 +177,8 @@ void pair_loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tal
 
       // a pair across a process boundary with newton off is computed on both
       const bool owns_j = d.newton_pair || j < d.nlocal;
-      const double weight = owns_j ? 1.0 : 0.5;
-      law.compute(k, cached_gamma, shear, d.dt, d.update_history, res, tally, weight);
-
-      if (d.apply) {
-        double* const fi = d.f[i];
-        double* const ti = d.torque[i];
-        fi[0] += res.F[0];
-        fi[1] += res.F[1];
-        fi[2] += res.F[2];
-        ti[0] += res.torque_i[0];
-        ti[1] += res.torque_i[1];
-        ti[2] += res.torque_i[2];
-        if (owns_j) {
-          double* const fj = d.f[j];
-          double* const tj = d.torque[j];
-          fj[0] -= res.F[0];
-          fj[1] -= res.F[1];
-          fj[2] -= res.F[2];
-          tj[0] += res.torque_j[0];
-          tj[1] += res.torque_j[1];
-          tj[2] += res.torque_j[2];
-        }
-      }
+      law.compute(k, cached_gamma, shear, d.dt, d.update_history, res, tally, owns_j ? 1.0 : 0.5);
+      if (d.apply) pl::add_forces(d, i, j, owns_j, res);
       if (d.virial) tally_virial(i, j, res.F, delx, dely, delz);
     }
   }
