@@ -423,16 +423,7 @@ def _margin(m, u):
     return f"margin {m:+.3f}" + (f" ± {U.K_COVERAGE * u:.3f}" if _finite(u) else "")
 
 
-def findings(cases, loaded, unc=None):
-    """[(statement, verdict, evidence)] for the seed's qualitative findings.
-    Only final deposits count (final_deposit); a run killed, diverged or
-    stopped at t_max before settling is plotted but not judged. With the
-    set's uncertainty (unc) each criterion's margin is weighed against 2u
-    (collapse.uncertainty.judge: holds / fails / undecided); without it,
-    and for the criteria it does not cover, by its sign."""
-    loaded = {k: v for k, v in loaded.items() if final_deposit(v)}
-    out = []
-    # 1 deposit keeps its height at a = 0.55
+def _finding_keeps_height(cases, loaded, unc):
     case = _case_for(cases, A_SMALL)
     crit, ev = [], []
     for solver in shown_solvers(loaded):
@@ -443,9 +434,10 @@ def findings(cases, loaded, unc=None):
         mg, u = m["hf_over_h0"] - (1 - tol), _u(unc, solver, case, "hf_over_h0", m["hf_over_h0"])
         crit.append((mg, u))
         ev.append(f"{LABEL[solver]} h_f/h_0 = {m['hf_over_h0']:.3f} (holds if >= {1 - tol:.3f}; {_margin(mg, u)})")
-    out.append((f"The deposit keeps its height at a = {A_SMALL}", U.judge(crit),
-                "; ".join(ev) or "no final deposit"))
-    # 2 a cone with a tip at a = 2.0
+    return (f"The deposit keeps its height at a = {A_SMALL}", U.judge(crit), "; ".join(ev) or "no final deposit")
+
+
+def _finding_cone(cases, loaded):
     case = _case_for(cases, A_LARGE)
     flags, ev = [], []
     for solver in shown_solvers(loaded):
@@ -456,9 +448,10 @@ def findings(cases, loaded, unc=None):
         ratio = p.at(0.2 * m["r_f"]) / m["h_f"]
         flags.append(ratio < 0.9)
         ev.append(f"{LABEL[solver]} h(0.2 r_f)/h_f = {ratio:.3f} (a cone has 0.8, holds if < 0.9)")
-    out.append((f"The deposit at a = {A_LARGE} is a cone with a tip", _verdict(flags),
-                "; ".join(ev) or "no final deposit"))
-    # 3 DEM runout slightly larger than SPH
+    return (f"The deposit at a = {A_LARGE} is a cone with a tip", _verdict(flags), "; ".join(ev) or "no final deposit")
+
+
+def _finding_dem_runs_further(cases, loaded, unc):
     crit, ev = [], []
     for case, a, _p in cases:
         d, s = loaded.get(("dem", case)), loaded.get(("sph", case))
@@ -472,9 +465,11 @@ def findings(cases, loaded, unc=None):
         crit += [(rel, u), (SLIGHTLY - rel, u)]
         ev.append(f"a = {a}: DEM {d['rf_over_ri']:.3f}, SPH {s['rf_over_ri']:.3f} r_i "
                   f"({100 * rel:+.1f} %" + (f" ± {100 * U.K_COVERAGE * u:.1f} %" if _finite(u) else "") + ")")
-    out.append((f"DEM runout is slightly larger than SPH (by 0 to {100 * SLIGHTLY:g} %)",
-                U.judge(crit), "; ".join(ev) or "no pair of final deposits"))
-    # 4 dE/E_pi grows with a
+    return (f"DEM runout is slightly larger than SPH (by 0 to {100 * SLIGHTLY:g} %)",
+            U.judge(crit), "; ".join(ev) or "no pair of final deposits")
+
+
+def _finding_dissipation_grows(cases, loaded, unc):
     crit, ev = [], []
     for solver in shown_solvers(loaded):
         pts = sorted((a, loaded[solver, c]["dE_over_Epi"], _u(unc, solver, c, "dE_over_Epi", loaded[solver, c]["dE_over_Epi"]))
@@ -487,8 +482,11 @@ def findings(cases, loaded, unc=None):
         crit += steps
         ev.append(f"{LABEL[solver]}: " + ", ".join(f"{a}: {_pm(v, u, 3)}" for a, v, u in pts)
                   + " (smallest step " + _margin(*min(steps)) + ")")
-    out.append(("dE/E_pi grows with a", U.judge(crit), "; ".join(ev) or "fewer than two final deposits"))
-    # 5 E_f/E_d grows with time, largest at a = 0.55
+    return ("dE/E_pi grows with a", U.judge(crit), "; ".join(ev) or "fewer than two final deposits")
+
+
+def _findings_friction_share(cases, loaded, unc):
+    """Findings 5 (E_f/E_d grows with time) and 6 (largest at a = 0.55)."""
     flags, ev, final, ufinal = [], [], {}, {}
     for case, a, _p in cases:
         m = loaded.get(("dem", case))
@@ -502,9 +500,9 @@ def findings(cases, loaded, unc=None):
         ufinal[a] = _u(unc, "dem", case, "Ef_over_Ed", v[-1])
         flags.append(v[0] <= v[1] + 0.01 and v[1] <= v[2] + 0.01 and v[2] > v[0])
         ev.append(f"a = {a}: " + ", ".join(f"{x:.3f}" for x in v))
-    out.append(("DEM E_f/E_d grows with time (values at t_n = 0.25, 0.5, 1)", _verdict(flags),
-                ("; ".join(ev) or "no DEM dissipation tallies")
-                + ("; the time trend within a run has no measured uncertainty" if unc is not None and ev else "")))
+    five = ("DEM E_f/E_d grows with time (values at t_n = 0.25, 0.5, 1)", _verdict(flags),
+            ("; ".join(ev) or "no DEM dissipation tallies")
+            + ("; the time trend within a run has no measured uncertainty" if unc is not None and ev else ""))
     if len(final) >= 2 and A_SMALL in final:
         crit = [(final[A_SMALL] - v, math.hypot(ufinal[A_SMALL], ufinal[a])) for a, v in final.items() if a != A_SMALL]
         verdict = U.judge(crit)
@@ -512,8 +510,20 @@ def findings(cases, loaded, unc=None):
             + " (smallest " + _margin(*min(crit)) + ")"
     else:
         verdict, ev6 = "n/a", ", ".join(f"a = {a}: {v:.3f}" for a, v in sorted(final.items())) or "n/a"
-    out.append((f"DEM E_f/E_d at t_n = 1 is largest at a = {A_SMALL}", verdict, ev6))
-    return out
+    return [five, (f"DEM E_f/E_d at t_n = 1 is largest at a = {A_SMALL}", verdict, ev6)]
+
+
+def findings(cases, loaded, unc=None):
+    """[(statement, verdict, evidence)] for the seed's qualitative findings.
+    Only final deposits count (final_deposit); a run killed, diverged or
+    stopped at t_max before settling is plotted but not judged. With the
+    set's uncertainty (unc) each criterion's margin is weighed against 2u
+    (collapse.uncertainty.judge: holds / fails / undecided); without it,
+    and for the criteria it does not cover, by its sign."""
+    loaded = {k: v for k, v in loaded.items() if final_deposit(v)}
+    return [_finding_keeps_height(cases, loaded, unc), _finding_cone(cases, loaded),
+            _finding_dem_runs_further(cases, loaded, unc), _finding_dissipation_grows(cases, loaded, unc)] \
+        + _findings_friction_share(cases, loaded, unc)
 
 
 # ---------------------------------------------------------------- summary
@@ -532,29 +542,11 @@ METRIC_ROWS = (
 )
 
 
-def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None, unc=None):
-    L = [f"# Collapse comparison: {set_name}", "",
-         f"Generated {_dt.datetime.now(_dt.timezone.utc):%Y-%m-%d %H:%M UTC} from the outputs in "
-         f"`{results_dir}`. Metric definitions: docs/metrics.md. Relative difference = "
-         "(DEM - SPH) / |SPH|. Reference: the geometric repose model (truncated cone / cone "
-         "at the angle given) and Lube et al. 2004 (dynamic collapse: runout fit on the r_f and "
-         "r_99 rows, final-height fit on the h_f rows; docs/references.md).", "",
-         "## Runs", "",
-         "| solver | case | a | status | particles | steps | wall clock | t_f from | file |",
-         "|---|---|---|---|---|---|---|---|---|"]
-    for case, a, _p in cases:
-        for solver in shown_solvers(loaded):
-            m = loaded.get((solver, case))
-            if m is None:
-                reason = why.get((solver, case), "n/a")
-                extra = (runs_info or {}).get((solver, case), "")
-                L.append(f"| {LABEL[solver]} | {case} | {a} | n/a ({reason}{'; ' + extra if extra else ''})"
-                         " | | | | | |")
-                continue
-            L.append(f"| {LABEL[solver]} | {case} | {a} | {m['status']} | {_fmt(m['particles'], 8)} | "
-                     f"{_fmt(m['steps'], 10)} | {_hms(m['wall_clock_seconds'])} | {m['t_f_method']} | "
-                     f"`{os.path.relpath(m['path'], results_dir)}` |")
-    L += ["", "## Metrics", "",
+def _metrics_section(results_dir, cases, loaded, unc):
+    """The Metrics section of summary.md: per column every metric of both
+    solvers (v ± u with the set's uncertainty), their difference (resolved or
+    not) and the references."""
+    L = ["", "## Metrics", "",
           "Values marked * come from a run that did not complete (status running, "
           "interrupted or diverged) or that reached t_max before settling (settled = 0): "
           "the state it reached, not a final deposit. Such runs are not used for the "
@@ -620,6 +612,32 @@ def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None, unc=No
             L.append(f"| E_f / E_d at t_n = 1 (DEM) | n/a | {_fmt(v)} | n/a | "
                      + " | ".join("" for _ in angles) + " | |" + (" | |" if lmp else ""))
         L.append("")
+    return L
+
+
+def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None, unc=None):
+    L = [f"# Collapse comparison: {set_name}", "",
+         f"Generated {_dt.datetime.now(_dt.timezone.utc):%Y-%m-%d %H:%M UTC} from the outputs in "
+         f"`{results_dir}`. Metric definitions: docs/metrics.md. Relative difference = "
+         "(DEM - SPH) / |SPH|. Reference: the geometric repose model (truncated cone / cone "
+         "at the angle given) and Lube et al. 2004 (dynamic collapse: runout fit on the r_f and "
+         "r_99 rows, final-height fit on the h_f rows; docs/references.md).", "",
+         "## Runs", "",
+         "| solver | case | a | status | particles | steps | wall clock | t_f from | file |",
+         "|---|---|---|---|---|---|---|---|---|"]
+    for case, a, _p in cases:
+        for solver in shown_solvers(loaded):
+            m = loaded.get((solver, case))
+            if m is None:
+                reason = why.get((solver, case), "n/a")
+                extra = (runs_info or {}).get((solver, case), "")
+                L.append(f"| {LABEL[solver]} | {case} | {a} | n/a ({reason}{'; ' + extra if extra else ''})"
+                         " | | | | | |")
+                continue
+            L.append(f"| {LABEL[solver]} | {case} | {a} | {m['status']} | {_fmt(m['particles'], 8)} | "
+                     f"{_fmt(m['steps'], 10)} | {_hms(m['wall_clock_seconds'])} | {m['t_f_method']} | "
+                     f"`{os.path.relpath(m['path'], results_dir)}` |")
+    L += _metrics_section(results_dir, cases, loaded, unc)
     L += ["## The seed paper's findings", "",
           "Judged on final deposits only: runs with status completed that did not stop "
           "unsettled at t_max. Criteria: docs/metrics.md.", "",
