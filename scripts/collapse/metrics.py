@@ -425,6 +425,58 @@ def lube_height(a):
 
 
 # =============================================================== run metrics
+def _potential_energies(rf, solver, geo):
+    """E_pi, E_pf: the first and last of the potential-energy series, else
+    from the first and last frames."""
+    s = rf.series
+    if rf.has_series("potential_energy") and len(s.get("potential_energy", [])) > 0:
+        return float(s["potential_energy"][0]), float(s["potential_energy"][-1])
+    if rf.frames:
+        f0, f1 = rf.frame(0), rf.frame(-1)
+        m0 = particle_masses(f0, solver, rf.case)
+        m1 = particle_masses(f1, solver, rf.case)
+        return (potential_energy(np.asarray(f0["position"])[:, 2], m0, geo["g"]),
+                potential_energy(np.asarray(f1["position"])[:, 2], m1, geo["g"]))
+    return math.nan, math.nan
+
+
+def _final_deposit(rf, solver, geo, out):
+    """h_f, h_corner, r_f, r_99 of the last frame and h_0 of the first into
+    out; the last frame's SurfaceProfile."""
+    last = rf.frame(-1)
+    prof = frame_profile(last, solver, geo["size"])
+    out["h_f"] = prof.centre
+    out["h_corner"] = prof.at(corner_radius(geo))
+    out["r_f"] = prof.runout(geo["runout_threshold"])
+    keep = granular_mask(last)
+    pos = np.asarray(last["position"], dtype=np.float64).reshape(-1, 3)[keep]
+    mass = particle_masses(last, solver, rf.case)
+    mass = mass[keep] if np.ndim(mass) else mass
+    out["r_99"] = mass_radius(pos[:, 0], pos[:, 1], mass)
+    # the initial column measured the same way: how far the surface
+    # convention (sphere tops, dx/2) puts h(0) from the nominal h_i
+    out["h_0"] = frame_profile(rf.frame(0), solver, geo["size"]).centre
+    return prof
+
+
+def _histories(rf, solver, geo, t_f, out):
+    """The height history per frame and the friction share per output, in t and t_n = t / t_f."""
+    s = rf.series
+    tn_scale = t_f if (np.isfinite(t_f) and t_f > 0) else math.nan
+    ht, hc, hk = [], [], []
+    for info in rf.frames:
+        p = frame_profile(rf.frame(info), solver, geo["size"])
+        ht.append(info.time)
+        hc.append(p.centre / geo["h_i"])
+        hk.append(p.at(corner_radius(geo)) / geo["h_i"])
+    ht = np.array(ht)
+    out["history"] = {"t": ht, "t_n": ht / tn_scale, "h_center_over_hi": np.array(hc),
+                      "h_corner_over_hi": np.array(hk)}
+    t = s.get("time", np.zeros(0))
+    share = friction_share(s) if rf.has_series("dissipated_friction") and len(t) else np.full(len(t), np.nan)
+    out["share"] = {"t": t, "t_n": t / tn_scale, "Ef_over_Ed": share}
+
+
 def run_metrics(run, with_history=True, threshold=None):
     """Every metric of one run file (path or RunFile) as a dict.
 
@@ -456,18 +508,7 @@ def run_metrics(run, with_history=True, threshold=None):
         }
         s = rf.series
         frames = rf.frames
-        # energies
-        if rf.has_series("potential_energy") and len(s.get("potential_energy", [])) > 0:
-            E_pi = float(s["potential_energy"][0])
-            E_pf = float(s["potential_energy"][-1])
-        elif frames:
-            f0, f1 = rf.frame(0), rf.frame(-1)
-            m0 = particle_masses(f0, solver, rf.case)
-            m1 = particle_masses(f1, solver, rf.case)
-            E_pi = potential_energy(np.asarray(f0["position"])[:, 2], m0, geo["g"])
-            E_pf = potential_energy(np.asarray(f1["position"])[:, 2], m1, geo["g"])
-        else:
-            E_pi = E_pf = math.nan
+        E_pi, E_pf = _potential_energies(rf, solver, geo)
         out["E_pi"], out["E_pf"] = E_pi, E_pf
         out["dE_over_Epi"] = energy_loss_fraction(E_pi, E_pf)
         t_f, method = settling_time(s, E_pi, geo["settle_fraction"], geo["settle_min_time"],
@@ -477,23 +518,8 @@ def run_metrics(run, with_history=True, threshold=None):
         if not (np.isfinite(t_f) and t_f > 0) and frames:
             t_f, method = frames[-1].time, "not_settled"
         out["t_f"], out["t_f_method"] = t_f, method
-        # final deposit
-        if frames:
-            prof = frame_profile(rf.frame(-1), solver, geo["size"])
-            out["h_f"] = prof.centre
-            out["h_corner"] = prof.at(corner_radius(geo))
-            out["r_f"] = prof.runout(geo["runout_threshold"])
-            last = rf.frame(-1)
-            keep = granular_mask(last)
-            pos = np.asarray(last["position"], dtype=np.float64).reshape(-1, 3)[keep]
-            mass = particle_masses(last, solver, rf.case)
-            mass = mass[keep] if np.ndim(mass) else mass
-            out["r_99"] = mass_radius(pos[:, 0], pos[:, 1], mass)
-            # the initial column measured the same way: how far the surface
-            # convention (sphere tops, dx/2) puts h(0) from the nominal h_i
-            out["h_0"] = frame_profile(rf.frame(0), solver, geo["size"]).centre
-        else:
-            prof = None
+        prof = _final_deposit(rf, solver, geo, out) if frames else None
+        if prof is None:
             out["h_f"] = out["h_corner"] = out["r_f"] = out["h_0"] = out["r_99"] = math.nan
         out["runout_threshold"] = geo["runout_threshold"]
         out["reference_angles"] = reference_angles(rf.case, rf.derived)
@@ -509,21 +535,7 @@ def run_metrics(run, with_history=True, threshold=None):
         share_f = friction_share(s) if rf.has_series("dissipated_friction") else np.zeros(0)
         out["Ef_over_Ed"] = float(share_f[-1]) if len(share_f) else math.nan
         if with_history:
-            tn_scale = t_f if (np.isfinite(t_f) and t_f > 0) else math.nan
-            ht, hc, hk = [], [], []
-            for info in frames:
-                p = frame_profile(rf.frame(info), solver, geo["size"])
-                ht.append(info.time)
-                hc.append(p.centre / geo["h_i"])
-                hk.append(p.at(corner_radius(geo)) / geo["h_i"])
-            ht = np.array(ht)
-            out["history"] = {"t": ht, "t_n": ht / tn_scale,
-                              "h_center_over_hi": np.array(hc),
-                              "h_corner_over_hi": np.array(hk)}
-            t = s.get("time", np.zeros(0))
-            have = all(rf.has_series(n) for n in ("dissipated_friction",))
-            share = friction_share(s) if have and len(t) else np.full(len(t), np.nan)
-            out["share"] = {"t": t, "t_n": t / tn_scale, "Ef_over_Ed": share}
+            _histories(rf, solver, geo, t_f, out)
         return out
     finally:
         if own:
