@@ -22,21 +22,15 @@ void usage(std::ostream& os) {
         "       sph --check CASE.toml      print the resolved case (JSON) and exit\n"
         "       --overwrite replaces an OUT.h5 that holds the completed run of another case\n";
 }
-}  // namespace
 
-int main(int argc, char** argv) {
-  collapse::ignore_file_size_signal();   // past `ulimit -f` a write fails and the run says so
-  // The machine is often shared (2 cores, several jobs): OpenMP threads that
-  // spin at barriers then cost ten times their work. Unless the user chose a
-  // policy, run with passive waiting (libgomp reads it at start-up, so the
-  // program re-executes itself once with it set).
-  if (!std::getenv("OMP_WAIT_POLICY")) {
-    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
-    execv("/proc/self/exe", argv);  // returns only on failure: carry on
-  }
+// The command line. Returns -1 to go on, else the exit status.
+struct Args {
   std::string case_path, output;
   bool check = false, overwrite = false;
   sph::RunOptions opt;
+};
+
+int parse_args(int argc, char** argv, Args& r) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* name) -> std::string {
@@ -51,26 +45,26 @@ int main(int argc, char** argv) {
         usage(std::cout);
         return 0;
       } else if (a == "--check") {
-        check = true;
+        r.check = true;
       } else if (a == "-o" || a == "--output") {
-        output = value("-o");
+        r.output = value("-o");
       } else if (a == "--steps") {
-        opt.max_steps = std::stol(value("--steps"));
+        r.opt.max_steps = std::stol(value("--steps"));
       } else if (a == "--threads") {
-        opt.threads = std::stoi(value("--threads"));
-        if (opt.threads < 1) throw std::invalid_argument("threads");
+        r.opt.threads = std::stoi(value("--threads"));
+        if (r.opt.threads < 1) throw std::invalid_argument("threads");
       } else if (a == "--resume") {
-        opt.resume = true;
+        r.opt.resume = true;
       } else if (a == "--overwrite") {
-        overwrite = true;
+        r.overwrite = true;
       } else if (a == "--quiet") {
-        opt.progress = false;
+        r.opt.progress = false;
       } else if (!a.empty() && a[0] == '-') {
         std::cerr << "sph: unknown option " << a << "\n";
         usage(std::cerr);
         return 2;
-      } else if (case_path.empty()) {
-        case_path = a;
+      } else if (r.case_path.empty()) {
+        r.case_path = a;
       } else {
         std::cerr << "sph: more than one case file given\n";
         return 2;
@@ -80,31 +74,22 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (case_path.empty()) {
+  if (r.case_path.empty()) {
     usage(std::cerr);
     return 2;
   }
-  collapse::Case c;
-  try {
-    c = collapse::load_case(case_path);
-  } catch (const std::exception& e) {
-    std::cerr << "sph: " << e.what() << "\n";
-    return 2;
-  }
-  if (check) {
-    std::cout << c.resolved_json() << std::endl;
-    return 0;
-  }
-  for (const auto& w : c.warnings) std::cerr << "sph: warning: " << w << "\n";
-  if (output.empty()) output = c.name + ".sph.h5";
-  opt.output = output;
-  // One writer per output (common/output_lock.hpp): held until the run ends.
-  std::unique_ptr<collapse::OutputLock> lock;
+  return -1;
+}
+
+// One writer per output (common/output_lock.hpp): held until the run ends.
+// Returns -1 with the lock taken, else the exit status.
+int take_lock(const std::string& output, std::unique_ptr<collapse::OutputLock>& lock) {
   try {
     lock = std::make_unique<collapse::OutputLock>(output);
     if (!lock->taken_over().empty())
       std::cerr << "sph: took over the lock of " << output << " left by a process that no longer holds it ("
                 << lock->taken_over() << ")\n";
+    return -1;
   } catch (const collapse::OutputLocked& e) {
     std::cerr << "sph: error: " << e.what() << "\n";
     return 75;
@@ -112,13 +97,11 @@ int main(int argc, char** argv) {
     std::cerr << "sph: error: " << e.what() << "\n";
     return 2;
   }
-  if (!opt.resume && !overwrite) {
-    const std::string why = collapse::overwrite_refusal(output, c);
-    if (!why.empty()) {
-      std::cerr << "sph: error: " << why << "\n";
-      return 2;
-    }
-  }
+}
+
+// The run, its one-line report and its exit status.
+int run(const collapse::Case& c, const sph::RunOptions& opt) {
+  const std::string& output = opt.output;
   try {
     const sph::RunResult r = sph::run_case(c, opt);
     std::cerr << "sph: " << r.status << " at t = " << r.t_end << " s after " << r.steps << " steps ("
@@ -141,4 +124,43 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  collapse::ignore_file_size_signal();   // past `ulimit -f` a write fails and the run says so
+  // The machine is often shared (2 cores, several jobs): OpenMP threads that
+  // spin at barriers then cost ten times their work. Unless the user chose a
+  // policy, run with passive waiting (libgomp reads it at start-up, so the
+  // program re-executes itself once with it set).
+  if (!std::getenv("OMP_WAIT_POLICY")) {
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    execv("/proc/self/exe", argv);  // returns only on failure: carry on
+  }
+  Args args;
+  if (const int rc = parse_args(argc, argv, args); rc >= 0) return rc;
+  collapse::Case c;
+  try {
+    c = collapse::load_case(args.case_path);
+  } catch (const std::exception& e) {
+    std::cerr << "sph: " << e.what() << "\n";
+    return 2;
+  }
+  if (args.check) {
+    std::cout << c.resolved_json() << std::endl;
+    return 0;
+  }
+  for (const auto& w : c.warnings) std::cerr << "sph: warning: " << w << "\n";
+  args.opt.output = args.output.empty() ? c.name + ".sph.h5" : args.output;
+  std::unique_ptr<collapse::OutputLock> lock;
+  if (const int rc = take_lock(args.opt.output, lock); rc >= 0) return rc;
+  if (!args.opt.resume && !args.overwrite) {
+    const std::string why = collapse::overwrite_refusal(args.opt.output, c);
+    if (!why.empty()) {
+      std::cerr << "sph: error: " << why << "\n";
+      return 2;
+    }
+  }
+  return run(c, args.opt);
 }
