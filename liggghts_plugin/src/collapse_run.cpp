@@ -364,6 +364,38 @@ void CollapseStage::finish(RunStatus status, const std::string& message) {
 
 }  // namespace
 
+namespace {
+
+// One writer per output: rank 0 holds the output's lock for the whole run
+// (common/output_lock.hpp), taken before anything is written. 0, or the
+// exit status (the same on every rank).
+int take_output_lock(int me, const std::string& out_dir, std::unique_ptr<OutputLock>& lock) {
+  int lock_rc = 0;
+  if (me == 0) {
+    try {
+      mkdirs(out_dir);
+      lock = std::make_unique<OutputLock>(out_dir + "/dem.h5");
+      if (!lock->taken_over().empty())
+        std::cerr << COLLAPSE_PROGRAM ": took over the lock of " << out_dir
+                  << "/dem.h5 left by a process that no longer holds it (" << lock->taken_over() << ")\n";
+    } catch (const OutputLocked& e) {
+      std::cerr << COLLAPSE_PROGRAM ": error: " << e.what() << "\n";
+      lock_rc = 75;
+    } catch (const std::exception& e) {
+      std::cerr << COLLAPSE_PROGRAM ": error: " << e.what() << "\n";
+      lock_rc = 2;
+    }
+  }
+  MPI_Bcast(&lock_rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  return lock_rc;
+}
+
+int run_collapse(const Case& c, const std::string& out_dir, const std::string& scripts_dir,
+                 const std::vector<char*>& liggghts_args, bool resume, const Checkpoint& ck, Vars vars,
+                 const Packing& packing, int me);
+
+}  // namespace
+
 int run_case(const std::string& case_path, std::string out_dir, std::string scripts_dir,
              const std::vector<char*>& liggghts_args, bool resume, bool overwrite) {
   const int me = rank();
@@ -384,27 +416,8 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
     const char* env = getenv("COLLAPSE_DEM_SCRIPTS");
     scripts_dir = env ? env : COLLAPSE_DEM_SCRIPTS_DIR;
   }
-  // One writer per output: rank 0 holds the output's lock for the whole
-  // run (common/output_lock.hpp), taken before anything is written.
   std::unique_ptr<OutputLock> lock;
-  int lock_rc = 0;
-  if (me == 0) {
-    try {
-      mkdirs(out_dir);
-      lock = std::make_unique<OutputLock>(out_dir + "/dem.h5");
-      if (!lock->taken_over().empty())
-        std::cerr << COLLAPSE_PROGRAM ": took over the lock of " << out_dir
-                  << "/dem.h5 left by a process that no longer holds it (" << lock->taken_over() << ")\n";
-    } catch (const OutputLocked& e) {
-      std::cerr << COLLAPSE_PROGRAM ": error: " << e.what() << "\n";
-      lock_rc = 75;
-    } catch (const std::exception& e) {
-      std::cerr << COLLAPSE_PROGRAM ": error: " << e.what() << "\n";
-      lock_rc = 2;
-    }
-  }
-  MPI_Bcast(&lock_rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  if (lock_rc != 0) return lock_rc;
+  if (const int lock_rc = take_output_lock(me, out_dir, lock); lock_rc != 0) return lock_rc;
   if (!resume && !overwrite) {
     const std::string why = overwrite_refusal(out_dir + "/dem.h5", c);
     if (!why.empty()) {
@@ -423,7 +436,7 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
     if (me == 0) std::cerr << COLLAPSE_PROGRAM ": -resume: no usable checkpoint in " << out_dir << "\n";
     return 2;
   }
-  PackingSetup pack_setup;
+  PackingSetup pack_setup{};
   pack_setup.c = &c;
   pack_setup.vars = vars;
   pack_setup.out_dir = out_dir;
@@ -432,6 +445,16 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
   pack_setup.box_r = g.box_r;
   pack_setup.ins_zhi = g.ins_zhi;
   const Packing packing = obtain_packing(pack_setup, resume);
+  return run_collapse(c, out_dir, scripts_dir, liggghts_args, resume, ck, vars, packing, me);
+}
+
+namespace {
+
+// The collapse stage: the engine from the packing (or the checkpoint), the
+// output (rank 0), the run to its end.
+int run_collapse(const Case& c, const std::string& out_dir, const std::string& scripts_dir,
+                 const std::vector<char*>& liggghts_args, bool resume, const Checkpoint& ck, Vars vars,
+                 const Packing& packing, int me) {
 
   // ------------------------------------------------------------ collapse
   install_interrupt_handlers();
@@ -481,6 +504,8 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
   }
   return status == RunStatus::completed ? 0 : 1;
 }
+
+}  // namespace
 
 }  // namespace dem
 }  // namespace collapse
