@@ -597,25 +597,8 @@ void resolve_run(Flat& f, Case& c, const ErrAt& err_at) {
 
 // The grains, their contacts and the step (the walls' friction too: both
 // solvers' walls use wall.mu).
-void resolve_dem(Flat& f, Case& c, const ErrAt& err_at) {
-  DemParams& d = c.dem;
-  d.d_p = num(f, "dem.d_p");
-  d.density = num(f, "dem.density");
-  d.density_scale = num(f, "dem.density_scale");
-  d.poisson = num(f, "dem.poisson");
-  d.friction_angle = num(f, "dem.friction_angle");
-  d.restitution = num(f, "dem.restitution");
-  d.wall_restitution = num(f, "dem.wall_restitution");
-  d.kn = num(f, "dem.kn");
-  d.ks = num(f, "dem.ks");
-  d.kn_wall = num(f, "dem.kn_wall");
-  d.ks_wall = num(f, "dem.ks_wall");
-  d.stiffness_convention = std::get<std::string>(f.at("dem.stiffness_convention").value) == "pfc_ball"
-                               ? StiffnessConvention::pfc_ball
-                               : StiffnessConvention::contact;
-  d.youngs_modulus = num(f, "dem.youngs_modulus");
-  d.wall_youngs_modulus = has(f, "dem.wall_youngs_modulus") ? num(f, "dem.wall_youngs_modulus") : d.youngs_modulus;
-  f["dem.wall_youngs_modulus"] = Entry{d.wall_youngs_modulus, "(derived)", 0};
+// The contact springs from the given stiffnesses (dem.stiffness_convention, dem.stiffness_scale).
+void dem_contact_springs(Flat& f, DemParams& d) {
   // The contact springs: PFC3D's linear model puts a ball's stiffness and
   // the other body's in series at each contact (two equal balls: k/2).
   // dem.stiffness_scale then softens every spring alike (a lever for speed:
@@ -635,8 +618,13 @@ void resolve_dem(Flat& f, Case& c, const ErrAt& err_at) {
     d.kn_wall_contact = s * d.kn_wall;
     d.ks_wall_contact = s * d.ks_wall;
   }
+}
+
+// The rotational resistance (the seed's viscous torque) and the rolling-resistance model.
+void dem_rotation_models(Flat& f, Case& c, const ErrAt& err_at) {
+  DemParams& d = c.dem;
   d.rotational_resistance = num(f, "dem.rotational_resistance");
-  {
+  {  // rolling resistance
     const std::string model = std::get<std::string>(f.at("dem.rolling_resistance").value);
     d.rolling_resistance = model == "epsd"   ? RollingResistanceModel::epsd
                            : model == "none" ? RollingResistanceModel::none
@@ -656,18 +644,10 @@ void resolve_dem(Flat& f, Case& c, const ErrAt& err_at) {
       d.rolling_friction = d.rolling_damping = 0;
     }
   }
-  d.porosity = num(f, "dem.porosity");
-  d.packing_friction_guess = num(f, "dem.packing_friction_guess");
-  d.dt_fraction = num(f, "dem.dt_fraction");
-  d.seed = std::get<long>(f.at("dem.seed").value);
-  d.tallies = std::get<bool>(f.at("dem.tallies").value);
-  d.radius = 0.5 * d.d_p;
-  const double vp = kPi * d.d_p * d.d_p * d.d_p / 6.0;
-  d.mass = d.density * d.density_scale * vp;
-  d.inertia = formulas::sphere_inertia(d.mass, d.radius);
-  d.mu = std::tan(deg2rad(d.friction_angle));
-  c.wall.friction_angle = num(f, "wall.friction_angle");
-  c.wall.mu = std::tan(deg2rad(c.wall.friction_angle));
+}
+
+// The dashpots, contact durations and the step (given, or dt_fraction t_c).
+void dem_step(Flat& f, DemParams& d, const ErrAt& err_at) {
   d.gamma_n = formulas::damping_coefficient(0.5 * d.mass, d.kn_contact, d.restitution);
   d.gamma_n_wall = formulas::damping_coefficient(d.mass, d.kn_wall_contact, d.wall_restitution);
   d.contact_time = formulas::contact_time(0.5 * d.mass, d.kn_contact, d.gamma_n);
@@ -685,6 +665,10 @@ void resolve_dem(Flat& f, Case& c, const ErrAt& err_at) {
     d.dt = d.dt_fraction * tc;
   }
   f["dem.dt"] = Entry{d.dt, "(derived)", 0};
+}
+
+// The reference step of the rotational resistance and its factor per step.
+void dem_rotational_resistance_reference(Flat& f, DemParams& d, double vp) {
   // the rotational resistance's reference step (stiffest of pair and wall
   // contacts), of the material's stiffnesses and grain mass: neither
   // stiffness_scale nor density_scale changes it, so that the two speed
@@ -707,6 +691,41 @@ void resolve_dem(Flat& f, Case& c, const ErrAt& err_at) {
             ? d.rotational_resistance
             : std::pow(d.rotational_resistance, d.dt / d.rotational_resistance_dt_ref);
   }
+}
+
+void resolve_dem(Flat& f, Case& c, const ErrAt& err_at) {
+  DemParams& d = c.dem;
+  d.d_p = num(f, "dem.d_p");
+  d.density = num(f, "dem.density");
+  d.density_scale = num(f, "dem.density_scale");
+  d.poisson = num(f, "dem.poisson");
+  d.friction_angle = num(f, "dem.friction_angle");
+  d.restitution = num(f, "dem.restitution");
+  d.wall_restitution = num(f, "dem.wall_restitution");
+  d.kn = num(f, "dem.kn");
+  d.ks = num(f, "dem.ks");
+  d.kn_wall = num(f, "dem.kn_wall");
+  d.ks_wall = num(f, "dem.ks_wall");
+  d.stiffness_convention = std::get<std::string>(f.at("dem.stiffness_convention").value) == "pfc_ball"
+                               ? StiffnessConvention::pfc_ball
+                               : StiffnessConvention::contact;
+  d.youngs_modulus = num(f, "dem.youngs_modulus");
+  d.wall_youngs_modulus = has(f, "dem.wall_youngs_modulus") ? num(f, "dem.wall_youngs_modulus") : d.youngs_modulus;
+  f["dem.wall_youngs_modulus"] = Entry{d.wall_youngs_modulus, "(derived)", 0};
+  dem_contact_springs(f, d);
+  dem_rotation_models(f, c, err_at);
+  d.porosity = num(f, "dem.porosity");
+  d.packing_friction_guess = num(f, "dem.packing_friction_guess");
+  d.dt_fraction = num(f, "dem.dt_fraction");
+  d.seed = std::get<long>(f.at("dem.seed").value);
+  d.tallies = std::get<bool>(f.at("dem.tallies").value);
+  d.radius = 0.5 * d.d_p;
+  const double vp = kPi * d.d_p * d.d_p * d.d_p / 6.0;
+  d.mass = d.density * d.density_scale * vp;
+  d.inertia = formulas::sphere_inertia(d.mass, d.radius);
+  d.mu = std::tan(deg2rad(d.friction_angle));
+  dem_step(f, d, err_at);
+  dem_rotational_resistance_reference(f, d, vp);
   d.potential_energy = (1.0 - d.porosity) * d.density * d.density_scale * c.gravity * c.volume * c.geometry.h_i / 2.0;
 }
 
@@ -716,6 +735,9 @@ void resolve_wall(Flat& f, Case& c, const ErrAt& err_at, const std::string& top_
   c.wall.kind = kind == "none" ? WallKind::none : kind == "removed" ? WallKind::removed : WallKind::expanding_cylinder;
   c.wall.height_over_hi = num(f, "wall.height_over_hi");
   c.wall.height = c.wall.height_over_hi * c.geometry.h_i;
+  // one wall friction for both solvers' walls (and the SPH base)
+  c.wall.friction_angle = num(f, "wall.friction_angle");
+  c.wall.mu = std::tan(deg2rad(c.wall.friction_angle));
   const double qs_scale = c.geometry.r_i * std::sqrt(c.gravity * c.geometry.h_i) / c.dem.d_p;  // u_r per unit qs number
   bool hs = has(f, "wall.speed"), hq = has(f, "wall.quasi_static_number");
   if (c.wall.kind == WallKind::expanding_cylinder) {
