@@ -357,8 +357,9 @@ void Solver::refresh_extras(double t, bool half) {
   }
 }
 
-void Solver::rebuild() {
-  ++builds_;
+// The material particles sorted by cell of a grid over them (a stable
+// counting sort), every per-particle array permuted alike.
+void Solver::sort_material_by_cell() {
   const long n = static_cast<long>(n_);
   // ---- grid over the material
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
@@ -403,7 +404,10 @@ void Solver::rebuild() {
     grid_.coords(&pos_[3 * i], c);
     cell_of_[i] = static_cast<int>(grid_.index(c));
   }
-  // ---- extras
+}
+
+// The boundary particles (ghosts of the base, the wall's) and their arrays.
+void Solver::size_extras() {
   ghosts_.select(n_, pos_.data(), cutoff_, msrc_, mxf_);
   nm_ = msrc_.size();
   nw_ = p_.wall ? wall_.size() : 0;
@@ -421,7 +425,12 @@ void Solver::rebuild() {
   enorm_.resize(3 * nw_);
   wq_.resize(nw_);
   for (auto& w : twdrho_) w.resize(nw_);
-  refresh_extras(t_, false);
+}
+
+// The boundary particles binned in the material's grid.
+void Solver::bin_extras() {
+  const long nc = grid_.ncell;
+  const std::size_t ne = nm_ + nw_;
   ecell_of_.resize(ne);
   ecstart_.assign(nc + 1, 0);
   for (std::size_t k = 0; k < ne; ++k) {
@@ -441,6 +450,14 @@ void Solver::rebuild() {
     for (std::size_t k = 0; k < ne; ++k)
       if (ecell_of_[k] >= 0) eorder_[static_cast<long>(cur[ecell_of_[k]]++)] = static_cast<int>(k);
   }
+}
+
+void Solver::rebuild() {
+  ++builds_;
+  sort_material_by_cell();
+  size_extras();
+  refresh_extras(t_, false);
+  bin_extras();
   // ---- pair lists
   balance_thread_ranges();
   build_pair_lists(cutoff_ * cutoff_);

@@ -157,6 +157,9 @@ class Solver {
 
  private:
   void rebuild();
+  void sort_material_by_cell();  // parts of rebuild()
+  void size_extras();
+  void bin_extras();
   void balance_thread_ranges();       // sets pl_.range
   void build_pair_lists(double cut2);  // for the thread ranges in pl_.range
   void refresh_extras(double t, bool half);
