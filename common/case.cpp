@@ -871,32 +871,9 @@ const char* kind_name(WallKind k) {
 }
 
 // Every schema key (but include) with its resolved value, from the typed case.
-std::vector<std::pair<std::string, Value>> resolved_keys(const Case& c) {
-  const DemParams& d = c.dem;
-  const SphParams& p = c.sph;
-  auto slip = [](SlipCondition s) { return std::string(s == SlipCondition::no_slip ? "no_slip" : "free_slip"); };
-  std::map<std::string, Value> m = {
-      {"name", c.name},
-      {"description", c.description},
-      {"gravity", c.gravity},
-      {"geometry.r_i", c.geometry.r_i},
-      {"geometry.aspect_ratio", c.geometry.aspect_ratio},
-      {"geometry.h_i", c.geometry.h_i},
-      {"wall.kind", std::string(kind_name(c.wall.kind))},
-      {"wall.speed", c.wall.speed},
-      {"wall.quasi_static_number", c.wall.quasi_static_number},
-      {"wall.friction_angle", c.wall.friction_angle},
-      {"wall.height_over_hi", c.wall.height_over_hi},
-      {"run.end", std::string(c.run.end == EndCondition::time ? "time" : "settled")},
-      {"run.t_max", c.run.t_max},
-      {"run.output_interval", c.run.output_interval},
-      {"run.frame_every", static_cast<long>(c.run.frame_every)},
-      {"run.settle_ke_fraction", c.run.settle_ke_fraction},
-      {"run.settle_pe_fraction", c.run.settle_pe_fraction},
-      {"run.settle_window", c.run.settle_window},
-      {"run.release_gap", c.run.release_gap},
-      {"run.settle_min_time", c.run.settle_min_time},
-      {"run.checkpoint_every", static_cast<long>(c.run.checkpoint_every)},
+// The DEM keys of a resolved case, by name.
+void bind_dem_keys(const DemParams& d, std::map<std::string, Value>& m) {
+  m.insert({
       {"dem.d_p", d.d_p},
       {"dem.density", d.density},
       {"dem.density_scale", d.density_scale},
@@ -930,6 +907,13 @@ std::vector<std::pair<std::string, Value>> resolved_keys(const Case& c) {
       {"dem.dt", d.dt},
       {"dem.seed", d.seed},
       {"dem.tallies", d.tallies},
+  });
+}
+
+// The SPH keys of a resolved case, by name.
+void bind_sph_keys(const SphParams& p, std::map<std::string, Value>& m) {
+  auto slip = [](SlipCondition s) { return std::string(s == SlipCondition::no_slip ? "no_slip" : "free_slip"); };
+  m.insert({
       {"sph.dx", p.dx},
       {"sph.bulk_modulus", p.bulk_modulus},
       {"sph.poisson", p.poisson},
@@ -950,7 +934,35 @@ std::vector<std::pair<std::string, Value>> resolved_keys(const Case& c) {
       {"sph.base", slip(p.base)},
       {"sph.wall_layers", static_cast<long>(p.wall_layers)},
       {"sph.wall_slip", slip(p.wall_slip)},
+  });
+}
+
+std::vector<std::pair<std::string, Value>> resolved_keys(const Case& c) {
+  std::map<std::string, Value> m = {
+      {"name", c.name},
+      {"description", c.description},
+      {"gravity", c.gravity},
+      {"geometry.r_i", c.geometry.r_i},
+      {"geometry.aspect_ratio", c.geometry.aspect_ratio},
+      {"geometry.h_i", c.geometry.h_i},
+      {"wall.kind", std::string(kind_name(c.wall.kind))},
+      {"wall.speed", c.wall.speed},
+      {"wall.quasi_static_number", c.wall.quasi_static_number},
+      {"wall.friction_angle", c.wall.friction_angle},
+      {"wall.height_over_hi", c.wall.height_over_hi},
+      {"run.end", std::string(c.run.end == EndCondition::time ? "time" : "settled")},
+      {"run.t_max", c.run.t_max},
+      {"run.output_interval", c.run.output_interval},
+      {"run.frame_every", static_cast<long>(c.run.frame_every)},
+      {"run.settle_ke_fraction", c.run.settle_ke_fraction},
+      {"run.settle_pe_fraction", c.run.settle_pe_fraction},
+      {"run.settle_window", c.run.settle_window},
+      {"run.release_gap", c.run.release_gap},
+      {"run.settle_min_time", c.run.settle_min_time},
+      {"run.checkpoint_every", static_cast<long>(c.run.checkpoint_every)},
   };
+  bind_dem_keys(c.dem, m);
+  bind_sph_keys(c.sph, m);
   std::vector<std::pair<std::string, Value>> out;
   for (const auto& k : schema().keys) {
     if (k.full == "include") continue;

@@ -230,6 +230,63 @@ OutputWriter::OutputWriter(const std::string& path, const std::string& solver, c
   m.flush();
 }
 
+namespace {
+
+// The names of the extra series recorded at creation (attribute `extras`).
+std::vector<std::string> read_extras_names(hid_t series) {
+  std::vector<std::string> names;
+  hid_t a = H5Aopen(series, "extras", H5P_DEFAULT);
+  hid_t space = H5Aget_space(a);
+  hssize_t n = H5Sget_simple_extent_npoints(space);
+  if (n > 0) {
+    std::vector<char*> buf(static_cast<std::size_t>(n));
+    hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, H5T_VARIABLE);
+    H5Tset_cset(type, H5T_CSET_UTF8);
+    check(H5Aread(a, type, buf.data()), "extras");
+    for (char* s : buf) names.emplace_back(s);
+    H5Dvlen_reclaim(type, space, H5P_DEFAULT, buf.data());
+    H5Tclose(type);
+  }
+  H5Sclose(space);
+  H5Aclose(a);
+  return names;
+}
+
+// A frame's time, particle count and fields (the XDMF companion's entry).
+FrameInfo read_frame_info(hid_t fr, const std::string& name) {
+  hid_t g = H5Gopen2(fr, name.c_str(), H5P_DEFAULT);
+  FrameInfo info{};
+  hid_t a = H5Aopen(g, "time", H5P_DEFAULT);
+  H5Aread(a, H5T_NATIVE_DOUBLE, &info.time);
+  H5Aclose(a);
+  hid_t d = H5Dopen2(g, "position", H5P_DEFAULT);
+  hid_t sp = H5Dget_space(d);
+  hsize_t dd[2] = {0, 0};
+  H5Sget_simple_extent_dims(sp, dd, nullptr);
+  info.n = dd[0];
+  H5Sclose(sp);
+  H5Dclose(d);
+  H5G_info_t gi;
+  H5Gget_info(g, &gi);
+  for (hsize_t k = 0; k < gi.nlinks; ++k) {
+    char lname[256];
+    H5Lget_name_by_idx(g, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, k, lname, sizeof lname, H5P_DEFAULT);
+    if (std::string(lname) == "position") continue;
+    hid_t fd = H5Dopen2(g, lname, H5P_DEFAULT);
+    hid_t fs = H5Dget_space(fd);
+    hsize_t fdims[2] = {0, 1};
+    int rank = H5Sget_simple_extent_dims(fs, fdims, nullptr);
+    info.fields.emplace_back(lname, rank == 1 ? 1 : static_cast<int>(fdims[1]));
+    H5Sclose(fs);
+    H5Dclose(fd);
+  }
+  H5Gclose(g);
+  return info;
+}
+
+}  // namespace
+
 std::unique_ptr<OutputWriter> OutputWriter::reopen(const std::string& path, std::size_t keep_rows, int keep_frames) {
   auto m = std::make_unique<Impl>();
   m->path = path;
@@ -238,23 +295,7 @@ std::unique_ptr<OutputWriter> OutputWriter::reopen(const std::string& path, std:
   m->series = check_id(H5Gopen2(m->file, "series", H5P_DEFAULT), "series");
   // Standard names, then the extras recorded at creation.
   m->names = standard_series_names();
-  {
-    hid_t a = H5Aopen(m->series, "extras", H5P_DEFAULT);
-    hid_t space = H5Aget_space(a);
-    hssize_t n = H5Sget_simple_extent_npoints(space);
-    if (n > 0) {
-      std::vector<char*> buf(static_cast<std::size_t>(n));
-      hid_t type = H5Tcopy(H5T_C_S1);
-      H5Tset_size(type, H5T_VARIABLE);
-      H5Tset_cset(type, H5T_CSET_UTF8);
-      check(H5Aread(a, type, buf.data()), "extras");
-      for (char* s : buf) m->names.emplace_back(s);
-      H5Dvlen_reclaim(type, space, H5P_DEFAULT, buf.data());
-      H5Tclose(type);
-    }
-    H5Sclose(space);
-    H5Aclose(a);
-  }
+  for (auto& n : read_extras_names(m->series)) m->names.push_back(std::move(n));
   for (const auto& n : m->names) {
     hid_t d = check_id(H5Dopen2(m->series, n.c_str(), H5P_DEFAULT), n.c_str());
     hid_t space = H5Dget_space(d);
@@ -278,33 +319,7 @@ std::unique_ptr<OutputWriter> OutputWriter::reopen(const std::string& path, std:
       check(H5Ldelete(fr, name.c_str(), H5P_DEFAULT), "drop frame");
       continue;
     }
-    hid_t g = H5Gopen2(fr, name.c_str(), H5P_DEFAULT);
-    FrameInfo info{};
-    hid_t a = H5Aopen(g, "time", H5P_DEFAULT);
-    H5Aread(a, H5T_NATIVE_DOUBLE, &info.time);
-    H5Aclose(a);
-    hid_t d = H5Dopen2(g, "position", H5P_DEFAULT);
-    hid_t sp = H5Dget_space(d);
-    hsize_t dd[2] = {0, 0};
-    H5Sget_simple_extent_dims(sp, dd, nullptr);
-    info.n = dd[0];
-    H5Sclose(sp);
-    H5Dclose(d);
-    H5G_info_t gi;
-    H5Gget_info(g, &gi);
-    for (hsize_t k = 0; k < gi.nlinks; ++k) {
-      char lname[256];
-      H5Lget_name_by_idx(g, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, k, lname, sizeof lname, H5P_DEFAULT);
-      if (std::string(lname) == "position") continue;
-      hid_t fd = H5Dopen2(g, lname, H5P_DEFAULT);
-      hid_t fs = H5Dget_space(fd);
-      hsize_t fdims[2] = {0, 1};
-      int rank = H5Sget_simple_extent_dims(fs, fdims, nullptr);
-      info.fields.emplace_back(lname, rank == 1 ? 1 : static_cast<int>(fdims[1]));
-      H5Sclose(fs);
-      H5Dclose(fd);
-    }
-    H5Gclose(g);
+    FrameInfo info = read_frame_info(fr, name);
     m->frames.push_back(std::move(info));
   }
   H5Gclose(fr);
