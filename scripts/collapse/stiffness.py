@@ -252,6 +252,32 @@ def data_types(data):
     return int(m.group(1))
 
 
+def _relax_loop(tag, quiet, nmax, chunk, n_min):
+    """LIGGGHTS lines that run in chunks until the variable `quiet` is true
+    (after n_min chunks, at most nmax), then print the step reached."""
+    return f"""variable n{tag} loop {nmax}
+label relax{tag}
+run {chunk}
+if "${{n{tag}}} >= {n_min} && ${{{quiet}}}" then "jump SELF done{tag}"
+next n{tag}
+jump SELF relax{tag}
+label done{tag}
+variable st{tag} equal step
+print "RELAXED {tag} steps ${{st{tag}}} ekin ${{ekin}}"
+"""
+
+
+def _rotational_resistance_fix(case):
+    """The seed's viscous rotational resistance as the case sets it ("" when off)."""
+    d, dv = case["dem"], case["derived"]["dem"]
+    rr = d["rotational_resistance"]
+    if rr == 1:
+        return ""
+    if d["rotational_resistance_dt_ref"] == "step":
+        return f"fix rr all rotational/resistance {rr}"
+    return f"fix rr all rotational/resistance {rr} dt_ref {dv['rotational_resistance_dt_ref']}"
+
+
 def hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, workdir, relieved=False, mu_pack=0.0):
     """The Hertz-Mindlin relaxation at rest, then the per-contact dumps (pp.txt, atoms.txt).
     relieved: the grains were shrunk (relieve_overlaps) and stand apart by up to the shrink; they
@@ -271,10 +297,7 @@ def hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, workdir, reli
                         for i in range(1, ntypes + 1) for j in range(1, ntypes + 1))
 
     E_pi = dv["potential_energy"]
-    rr = d["rotational_resistance"]
-    rotres = "" if rr == 1 else (f"fix rr all rotational/resistance {rr} dt_ref {dv['rotational_resistance_dt_ref']}"
-                                 if d["rotational_resistance_dt_ref"] != "step" else
-                                 f"fix rr all rotational/resistance {rr}")
+    rotres = _rotational_resistance_fix(case)
     cols = " ".join(f"c_cpp[{i}]" for i in range(1, PP_COLUMNS + 1))
     acols = ("id x y z radius f_force_cyl[1] f_force_cyl[2] f_force_cyl[3] f_history_cyl[1] f_history_cyl[2] "
              "f_history_cyl[3] f_force_base[1] f_force_base[2] f_force_base[3] f_history_base[1] "
@@ -282,17 +305,7 @@ def hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, workdir, reli
     n_min, n_max = max(1, int(math.ceil(t_min / dt / chunk))), max(1, int(math.ceil(t_max / dt / chunk)))
 
     def relax(tag, quiet, nmax):
-        # run in chunks until the kinetic energy is below the threshold (after n_min chunks)
-        return f"""variable n{tag} loop {nmax}
-label relax{tag}
-run {chunk}
-if "${{n{tag}}} >= {n_min} && ${{{quiet}}}" then "jump SELF done{tag}"
-next n{tag}
-jump SELF relax{tag}
-label done{tag}
-variable st{tag} equal step
-print "RELAXED {tag} steps ${{st{tag}}} ekin ${{ekin}}"
-"""
+        return _relax_loop(tag, quiet, nmax, chunk, n_min)
     friction = f"fix m4 all property/global coefficientFriction peratomtypepair {ntypes} "
     # the fall ends when the column rests on the base (its force within 2 % of the weight) and the fall's
     # kinetic energy (about M g x the settling, a few 1e-2 E_pi) has died in the contacts to 1e-5 E_pi:
