@@ -64,6 +64,41 @@ double budget_drift(const H5& f) {
 
 }  // namespace
 
+// The deposit's flank angle (degrees): the top of each radial bin of width
+// dx, the least-squares line through the flank bins between 20 % and 80 %
+// of the peak height H. Also gives H, the outermost radius and the bin count.
+struct Flank {
+  double angle = 0, H = 0, rmax = 0;
+  int bins = 0;
+};
+Flank deposit_flank(const std::vector<double>& last, long n, double dx) {
+  Flank out;
+  double rmax = 0;
+  for (long i = 0; i < n; ++i) rmax = std::max(rmax, std::hypot(last[3 * i], last[3 * i + 1]));
+  const int nb = static_cast<int>(rmax / dx) + 2;
+  std::vector<double> top(nb, 0.0);
+  for (long i = 0; i < n; ++i) {
+    const int b = static_cast<int>(std::hypot(last[3 * i], last[3 * i + 1]) / dx);
+    top[b] = std::max(top[b], last[3 * i + 2] + 0.5 * dx);
+  }
+  int peak = 0;
+  for (int b = 0; b < nb; ++b)
+    if (top[b] > top[peak]) peak = b;
+  const double H = top[peak];
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int m = 0;
+  for (int b = peak + 1; b < nb; ++b) {
+    if (top[b] > 0.8 * H || top[b] < 0.2 * H) continue;
+    const double x = (b + 0.5) * dx, y = top[b];
+    sx += x; sy += y; sxx += x * x; sxy += x * y; ++m;
+  }
+  out.H = H;
+  out.rmax = rmax;
+  out.bins = m;
+  if (m >= 2) out.angle = std::atan(-(m * sxy - sx * sy) / (m * sxx - sx * sx)) * 180 / M_PI;
+  return out;
+}
+
 TEST(Collapse, SmallColumn) {
   const collapse::Case c = sph_test::make_case(R"(
 name = "collapse"
@@ -122,31 +157,10 @@ friction_angle = 30.0
   EXPECT_LE(worst_out, 0.0) << "particle outside the wall";
   // mass: constant particle masses, all particles present
   EXPECT_NEAR(n * c.sph.particle_mass, c.sph.density * std::pow(c.sph.dx, 3) * n, 0.0);
-  // deposit surface: top of each radial bin of width dx
-  const double dx = c.sph.dx;
-  double rmax = 0;
-  for (long i = 0; i < n; ++i) rmax = std::max(rmax, std::hypot(last[3 * i], last[3 * i + 1]));
-  const int nb = static_cast<int>(rmax / dx) + 2;
-  std::vector<double> top(nb, 0.0);
-  for (long i = 0; i < n; ++i) {
-    const int b = static_cast<int>(std::hypot(last[3 * i], last[3 * i + 1]) / dx);
-    top[b] = std::max(top[b], last[3 * i + 2] + 0.5 * dx);
-  }
-  int peak = 0;
-  for (int b = 0; b < nb; ++b)
-    if (top[b] > top[peak]) peak = b;
-  const double H = top[peak];
-  // least-squares line through the flank bins between 20 % and 80 % of H
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int m = 0;
-  for (int b = peak + 1; b < nb; ++b) {
-    if (top[b] > 0.8 * H || top[b] < 0.2 * H) continue;
-    const double x = (b + 0.5) * dx, y = top[b];
-    sx += x; sy += y; sxx += x * x; sxy += x * y; ++m;
-  }
-  ASSERT_GE(m, 2);
-  const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
-  const double angle = std::atan(-slope) * 180 / M_PI;
+  const Flank fl = deposit_flank(last, n, c.sph.dx);
+  ASSERT_GE(fl.bins, 2);
+  const double angle = fl.angle, H = fl.H, rmax = fl.rmax;
+  const int m = fl.bins;
   const double pe0 = f.read("/series/potential_energy").front(), pe1 = f.read("/series/potential_energy").back();
   std::printf("t_f %.3f s, r_f/r_i %.3f, h_f/r_i %.3f, dE/E_pi %.3f, deposit flank slope %.1f deg "
               "(phi %.1f), %d flank bins\n",
