@@ -37,6 +37,15 @@ inline collapse::Case make_case(const std::string& toml, const std::string& name
   return collapse::load_case(path);
 }
 
+// A column of the seed's radius, r_i = 5.68 mm, and aspect ratio a, with the
+// [wall], [run] and [sph] sections' lines given (gravity 9.81, the default).
+inline collapse::Case column_case(const std::string& name, double a, const std::string& wall, const std::string& run,
+                                  const std::string& sph) {
+  return make_case("name = \"" + name + "\"\n[geometry]\nr_i = 5.68e-3\naspect_ratio = " + std::to_string(a) +
+                       "\n[wall]\n" + wall + "\n[run]\n" + run + "\n[sph]\n" + sph + "\n",
+                   name);
+}
+
 inline std::string temp_dir() {
   const std::string dir = std::filesystem::temp_directory_path() / ("sph_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);

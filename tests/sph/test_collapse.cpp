@@ -100,26 +100,10 @@ Flank deposit_flank(const std::vector<double>& last, long n, double dx) {
 }
 
 TEST(Collapse, SmallColumn) {
-  const collapse::Case c = sph_test::make_case(R"(
-name = "collapse"
-[geometry]
-r_i = 5.68e-3
-aspect_ratio = 2.0
-[wall]
-kind = "expanding_cylinder"
-quasi_static_number = 1e-2
-[run]
-end = "settled"
-t_max = 1.0
-output_interval = 0.01
-frame_every = 2
-checkpoint_every = 0
-[sph]
-dx = 1.136e-3
-bulk_modulus = 5.0e5
-cfl = 0.3
-friction_angle = 30.0
-)", "collapse");
+  const collapse::Case c = sph_test::column_case("collapse", 2.0,
+                         "kind = \"expanding_cylinder\"\nquasi_static_number = 1e-2",
+                         "end = \"settled\"\nt_max = 1.0\noutput_interval = 0.01\nframe_every = 2\ncheckpoint_every = 0",
+                         "dx = 1.136e-3\nbulk_modulus = 5.0e5\ncfl = 0.3\nfriction_angle = 30.0");
   const std::string dir = sph_test::temp_dir();
   sph::RunOptions o;
   o.threads = 2;

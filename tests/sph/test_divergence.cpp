@@ -9,20 +9,10 @@
 #include "sph/run.hpp"
 
 TEST(Divergence, UnstableStepIsCaught) {
-  const collapse::Case c = sph_test::make_case(R"(
-name = "diverge"
-[geometry]
-r_i = 5.68e-3
-aspect_ratio = 1.0
-[wall]
-kind = "removed"
-[run]
-end = "time"
-t_max = 0.01
-output_interval = 0.001
-[sph]
-dx = 1.136e-3
-)", "diverge");
+  const collapse::Case c = sph_test::column_case("diverge", 1.0,
+                         "kind = \"removed\"",
+                         "end = \"time\"\nt_max = 0.01\noutput_interval = 0.001",
+                         "dx = 1.136e-3");
   sph::Solver s(sph::solver_params(c, 2));
   std::vector<double> pos, sig;
   sph::initial_state(c, pos, sig);

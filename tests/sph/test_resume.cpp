@@ -34,25 +34,10 @@ std::vector<double> read_dataset(const std::string& file, const std::string& pat
 }  // namespace
 
 TEST(Resume, KilledRunResumesToTheSameResult) {
-  const collapse::Case c = sph_test::make_case(R"(
-name = "resume"
-[geometry]
-r_i = 5.68e-3
-aspect_ratio = 1.0
-[wall]
-kind = "expanding_cylinder"
-speed = 0.02
-[run]
-end = "time"
-t_max = 0.018
-output_interval = 0.003
-frame_every = 2
-checkpoint_every = 2
-[sph]
-dx = 1.136e-3
-bulk_modulus = 5.0e5
-cfl = 0.3
-)", "resume");
+  const collapse::Case c = sph_test::column_case("resume", 1.0,
+                         "kind = \"expanding_cylinder\"\nspeed = 0.02",
+                         "end = \"time\"\nt_max = 0.018\noutput_interval = 0.003\nframe_every = 2\ncheckpoint_every = 2",
+                         "dx = 1.136e-3\nbulk_modulus = 5.0e5\ncfl = 0.3");
   const std::string dir = sph_test::temp_dir();
   sph::RunOptions o;
   o.threads = 2;

@@ -67,23 +67,10 @@ int run(const std::vector<std::string>& args, double kill_after = -1) {
 
 TEST(Executable, SigtermThenResume) {
   const std::string dir = sph_test::temp_dir();
-  const collapse::Case c = sph_test::make_case(R"(
-name = "signal"
-[geometry]
-r_i = 5.68e-3
-aspect_ratio = 1.0
-[wall]
-kind = "removed"
-[run]
-end = "time"
-t_max = 0.1
-output_interval = 0.002
-checkpoint_every = 5
-[sph]
-dx = 1.136e-3
-bulk_modulus = 5.0e5
-cfl = 0.3
-)", "signal");
+  const collapse::Case c = sph_test::column_case("signal", 1.0,
+                         "kind = \"removed\"",
+                         "end = \"time\"\nt_max = 0.1\noutput_interval = 0.002\ncheckpoint_every = 5",
+                         "dx = 1.136e-3\nbulk_modulus = 5.0e5\ncfl = 0.3");
   const std::string case_path = dir + "/signal.toml";
   const std::string out = dir + "/signal.h5";
   EXPECT_EQ(run({SPH_EXE, "--check", case_path}), 0);
