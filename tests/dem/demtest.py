@@ -81,6 +81,24 @@ def impact_for_restitution(meff, kn, e):
     return tau_c / math.sqrt(kn / meff)
 
 
+def jiggled_block(nx, d, rho, seed=7):
+    """A cubic block of nx^3 spheres of diameter d at spacing 0.99 d (each
+    one overlapping its neighbours), jiggled by up to 0.5 % of d, with
+    random velocities (0.3 m/s) and spins (300 rad/s): the packing on which
+    the pair tests compare two implementations. (atoms, velocities, side)."""
+    import numpy as np
+    a = 0.99 * d
+    rng = np.random.default_rng(seed)
+    atoms, vel = [], []
+    for i in range(nx):
+        for j in range(nx):
+            for k in range(nx):
+                p = (np.array([i, j, k]) + 0.5) * a + rng.uniform(-0.005, 0.005, 3) * d
+                atoms.append((d, rho) + tuple(p))
+                vel.append(tuple(rng.normal(0, 0.3, 3)) + tuple(rng.normal(0, 300.0, 3)))
+    return atoms, vel, nx * a
+
+
 def write_data(path, box, atoms, vel=None):
     """atoms: rows (diameter, density, x, y, z); vel: rows (vx vy vz wx wy wz)."""
     with open(path, "w") as f:

@@ -3,23 +3,13 @@
 `model hooke/stiffness tangential history` on a small compressed periodic
 packing with random velocities and spins: forces and torques agree to 1e-10
 relative (max-norm), positions after 1000 steps to 1e-6 d."""
-import math
 import os
 import numpy as np
 import demtest as T
 
 d, rho, kn, kt, e, mu, tdamp = 1e-3, 2650.0, 1000.0, 800.0, 0.7, 0.4, 0.5
 nx = 6
-a = 0.99 * d
-L = nx * a
-rng = np.random.default_rng(7)
-atoms, vel = [], []
-for i in range(nx):
-    for j in range(nx):
-        for k in range(nx):
-            p = (np.array([i, j, k]) + 0.5) * a + rng.uniform(-0.005, 0.005, 3) * d
-            atoms.append((d, rho) + tuple(p))
-            vel.append(tuple(rng.normal(0, 0.3, 3)) + tuple(rng.normal(0, 300.0, 3)))
+atoms, vel, L = T.jiggled_block(nx, d, rho)
 T.write_data("/tmp/demtest_cmp.data", (0, L, 0, L, 0, L), atoms, vel)
 m = T.sphere_mass(d, rho)
 meff = m / 2

@@ -17,16 +17,7 @@ import lammpstest as L
 
 d, rho, kn, kt, e, mu, tdamp = 1e-3, 2650.0, 1000.0, 800.0, 0.7, 0.4, 0.5
 nx = 6
-a = 0.99 * d
-box = nx * a
-rng = np.random.default_rng(7)
-atoms, vel = [], []
-for i in range(nx):
-    for j in range(nx):
-        for k in range(nx):
-            p = (np.array([i, j, k]) + 0.5) * a + rng.uniform(-0.005, 0.005, 3) * d
-            atoms.append((d, rho) + tuple(p))
-            vel.append(tuple(rng.normal(0, 0.3, 3)) + tuple(rng.normal(0, 300.0, 3)))
+atoms, vel, box = T.jiggled_block(nx, d, rho)
 data = os.path.abspath("pair_vs_liggghts.data")
 T.write_data(data, (0, box, 0, box, 0, box), atoms, vel)
 m = T.sphere_mass(d, rho)

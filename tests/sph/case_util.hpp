@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "common/case.hpp"
+#include "sph/run.hpp"
 
 namespace sph_test {
 
@@ -44,6 +46,22 @@ inline collapse::Case column_case(const std::string& name, double a, const std::
   return make_case("name = \"" + name + "\"\n[geometry]\nr_i = 5.68e-3\naspect_ratio = " + std::to_string(a) +
                        "\n[wall]\n" + wall + "\n[run]\n" + run + "\n[sph]\n" + sph + "\n",
                    name);
+}
+
+// Options of a run without a progress line.
+inline sph::RunOptions quiet_run(const std::string& output, int threads) {
+  sph::RunOptions o;
+  o.threads = threads;
+  o.progress = false;
+  o.output = output;
+  return o;
+}
+
+// A solver holding the case's initial column (lattice and geostatic stress).
+inline void set_initial_column(const collapse::Case& c, sph::Solver& s) {
+  std::vector<double> pos, sig;
+  sph::initial_state(c, pos, sig);
+  s.set_particles(pos, {}, sig);
 }
 
 inline std::string temp_dir() {

@@ -105,10 +105,7 @@ TEST(Collapse, SmallColumn) {
                          "end = \"settled\"\nt_max = 1.0\noutput_interval = 0.01\nframe_every = 2\ncheckpoint_every = 0",
                          "dx = 1.136e-3\nbulk_modulus = 5.0e5\ncfl = 0.3\nfriction_angle = 30.0");
   const std::string dir = sph_test::temp_dir();
-  sph::RunOptions o;
-  o.threads = 2;
-  o.progress = false;
-  o.output = dir + "/collapse.h5";
+  sph::RunOptions o = sph_test::quiet_run(dir + "/collapse.h5", 2);
   const sph::RunResult r = sph::run_case(c, o);
   ASSERT_EQ(r.status, "completed") << r.message;
   EXPECT_TRUE(r.settled) << "settled before t_max";
@@ -183,10 +180,7 @@ checkpoint_every = 0
 dx = 1.136e-3
 cfl = )" + std::to_string(cfl) + "\n", "budget");
     const std::string dir = sph_test::temp_dir();
-    sph::RunOptions o;
-    o.threads = 1;
-    o.progress = false;
-    o.output = dir + "/budget.h5";
+    sph::RunOptions o = sph_test::quiet_run(dir + "/budget.h5", 1);
     const sph::RunResult r = sph::run_case(c, o);
     ASSERT_EQ(r.status, "completed") << r.message;
     H5 f(o.output);

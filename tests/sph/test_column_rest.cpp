@@ -12,23 +12,10 @@
 #include "sph/run.hpp"
 
 TEST(ColumnAtRest, BaseStressAndNoDrift) {
-  const collapse::Case c = sph_test::make_case(R"(
-name = "rest"
-gravity = 9.81
-[geometry]
-r_i = 5.68e-3
-aspect_ratio = 1.0
-[wall]
-kind = "expanding_cylinder"
-speed = 0.0
-friction_angle = 0.0
-[run]
-end = "time"
-t_max = 0.004
-output_interval = 0.001
-[sph]
-dx = 7.1e-4
-)");
+  const collapse::Case c = sph_test::column_case("rest", 1.0,
+                         "kind = \"expanding_cylinder\"\nspeed = 0.0\nfriction_angle = 0.0",
+                         "end = \"time\"\nt_max = 0.004\noutput_interval = 0.001",
+                         "dx = 7.1e-4");
   sph::Solver s(sph::solver_params(c, 2));
   std::vector<double> pos, sig;
   sph::initial_state(c, pos, sig);

@@ -14,9 +14,7 @@ TEST(Divergence, UnstableStepIsCaught) {
                          "end = \"time\"\nt_max = 0.01\noutput_interval = 0.001",
                          "dx = 1.136e-3");
   sph::Solver s(sph::solver_params(c, 2));
-  std::vector<double> pos, sig;
-  sph::initial_state(c, pos, sig);
-  s.set_particles(pos, {}, sig);
+  sph_test::set_initial_column(c, s);
   bool ok = true;
   long k = 0;
   for (; k < 2000 && ok; ++k) ok = s.step(20.0 * s.stable_dt());

@@ -39,10 +39,7 @@ TEST(Resume, KilledRunResumesToTheSameResult) {
                          "end = \"time\"\nt_max = 0.018\noutput_interval = 0.003\nframe_every = 2\ncheckpoint_every = 2",
                          "dx = 1.136e-3\nbulk_modulus = 5.0e5\ncfl = 0.3");
   const std::string dir = sph_test::temp_dir();
-  sph::RunOptions o;
-  o.threads = 2;
-  o.progress = false;
-  o.output = dir + "/full.h5";
+  sph::RunOptions o = sph_test::quiet_run(dir + "/full.h5", 2);
   const sph::RunResult full = sph::run_case(c, o);
   ASSERT_EQ(full.status, "completed");
   // killed after ~70 % of the steps (past the second checkpoint)

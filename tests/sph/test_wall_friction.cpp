@@ -27,23 +27,10 @@ struct Rest {
 };
 
 Rest column_at_rest(double friction_angle) {
-  const collapse::Case c = sph_test::make_case(R"(
-name = "rest_friction"
-gravity = 9.81
-[geometry]
-r_i = 5.68e-3
-aspect_ratio = 1.0
-[wall]
-kind = "expanding_cylinder"
-speed = 0.0
-friction_angle = )" + std::to_string(friction_angle) + R"(
-[run]
-end = "time"
-t_max = 0.003
-output_interval = 0.001
-[sph]
-dx = 9.5e-4
-)", "rest_friction");
+  const collapse::Case c = sph_test::column_case("rest_friction", 1.0,
+                         "kind = \"expanding_cylinder\"\nspeed = 0.0\nfriction_angle = " + std::to_string(friction_angle),
+                         "end = \"time\"\nt_max = 0.003\noutput_interval = 0.001",
+                         "dx = 9.5e-4");
   sph::Solver s(sph::solver_params(c, 2));
   std::vector<double> pos, sig;
   sph::initial_state(c, pos, sig);
