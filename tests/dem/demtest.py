@@ -81,6 +81,20 @@ def impact_for_restitution(meff, kn, e):
     return tau_c / math.sqrt(kn / meff)
 
 
+def impact_box(zlo, kn, kt, e, mu, dt):
+    """The start of a one- or two-sphere impact script: a 2 cm box (its
+    floor at zlo), the project's pair with (kn, kt, e, mu), step dt."""
+    return HEADER.format(boundary="f f f") + f"""
+region box block -0.01 0.01 -0.01 0.01 {zlo} 0.01
+create_box 1 box
+neighbor 0.0002 bin
+neigh_modify delay 0
+pair_style gran model lsd kn {kn} kt {kt} e {e} mu {mu}
+pair_coeff * *
+timestep {dt!r}
+"""
+
+
 def jiggled_block(nx, d, rho, seed=7):
     """A cubic block of nx^3 spheres of diameter d at spacing 0.99 d (each
     one overlapping its neighbours), jiggled by up to 0.5 % of d, with

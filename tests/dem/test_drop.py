@@ -11,15 +11,7 @@ m = T.sphere_mass(d, rho)
 tc = T.impact_for_restitution(m, kn, e)
 dt = tc / 1000.0
 v0 = 0.5
-script = T.HEADER.format(boundary="f f f") + f"""
-region box block -0.01 0.01 -0.01 0.01 -0.001 0.01
-create_box 1 box
-neighbor 0.0002 bin
-neigh_modify delay 0
-pair_style gran model lsd kn {kn} kt {kt} e {e} mu {mu}
-pair_coeff * *
-timestep {dt!r}
-fix grav all gravity 9.81 vector 0 0 -1
+script = T.impact_box(-0.001, kn, kt, e, mu, dt) + f"""fix grav all gravity 9.81 vector 0 0 -1
 create_atoms 1 single 0 0 {d / 2 + 1e-5!r}
 set atom 1 diameter {d} density {rho}
 velocity all set 0 0 {-v0}

@@ -11,15 +11,7 @@ meff = m / 2
 tc = T.impact_for_restitution(meff, kn, e)
 dt = tc / 1000.0
 v0 = 0.25
-script = T.HEADER.format(boundary="f f f") + f"""
-region box block -0.01 0.01 -0.01 0.01 -0.01 0.01
-create_box 1 box
-neighbor 0.0002 bin
-neigh_modify delay 0
-pair_style gran model lsd kn {kn} kt {kt} e {e} mu {mu}
-pair_coeff * *
-timestep {dt!r}
-create_atoms 1 single {-d / 2 - 1e-5!r} 0 0
+script = T.impact_box(-0.01, kn, kt, e, mu, dt) + f"""create_atoms 1 single {-d / 2 - 1e-5!r} 0 0
 create_atoms 1 single {d / 2 + 1e-5!r} 0 0
 set group all diameter {d} density {rho}
 velocity all set {v0} 0 0
