@@ -16,10 +16,11 @@ extrapolation with unequal ratios). The ladder is *converged* for that
 metric when its differences keep one sign (monotone) and
 P_MIN <= p <= P_MAX. Then the discretisation uncertainty of the rung at h is
 Roache's grid convergence index, F_s |f(h) - f_inf| / |f_inf| with F_s = 1.25
-(three or more rungs). Otherwise the two-rung index with an assumed first
-order and F_s = 3, F_s |f_fine - f_coarse| / ((h_coarse / h_fine) - 1) /
-|f_fine|, between the rung and its nearest finer one (or, for the finest
-rung, its nearest coarser one): large, on purpose.
+(three or more rungs). Otherwise the ladder does not show its order, and,
+after Eca and Hoekstra (2014), the uncertainty is the spread of the rungs,
+Delta_M = max f - min f: 1.25 Delta_M / |f(h)| when the differences keep
+one sign but fall faster than any order (p > P_MAX), 3 Delta_M / |f(h)|
+when they change sign or p < P_MIN.
 
 Packing noise (DEM): the sample standard deviation (n - 1) of the metric
 over n packings at the case's settings, relative to their mean; that is the
@@ -50,7 +51,7 @@ from collapse.locks import Lock, write_atomic
 FILE_NAME = "uncertainty.json"
 P_MIN, P_MAX = 0.5, 4.0       # accepted observed orders (below: not converging; above: not asymptotic)
 GCI_SAFETY_3 = 1.25           # Roache's safety factor with three or more rungs
-GCI_SAFETY_2 = 3.0            # and with two rungs (assumed order 1)
+GCI_SAFETY_2 = 3.0            # and on the spread of a ladder without an order (Eca and Hoekstra 2014)
 K_COVERAGE = 2.0              # a difference is resolved beyond K sigma of the difference
 # the metrics the file carries (keys of collapse.metrics.run_metrics)
 METRICS = ("hf_over_hi", "hf_over_h0", "hf_over_ri", "rf_over_ri", "r99_over_ri", "dE_over_Epi",
@@ -101,18 +102,20 @@ def richardson(h, f):
             f_inf = fs[0] - C * hs[0] ** p
     converged = monotone and math.isfinite(p) and P_MIN <= p <= P_MAX and f_inf != 0
 
+    spread = (max(fs) - min(fs)) if fs else math.nan   # Delta_M, the largest difference between rungs
+
     def error(at):
-        if not hs:
+        if len(hs) < 2:
             return math.nan
         i = min(range(len(hs)), key=lambda k: abs(hs[k] - at))
         if converged:
             return GCI_SAFETY_3 * abs(fs[i] - f_inf) / abs(f_inf)
-        if len(hs) < 2:
+        if not fs[i]:
             return math.nan
-        j = i - 1 if i > 0 else i + 1          # the nearest finer rung (or coarser, for the finest)
-        fine, coarse = (j, i) if j < i else (i, j)
-        r = hs[coarse] / hs[fine]
-        return GCI_SAFETY_2 * abs(fs[fine] - fs[coarse]) / (r - 1) / abs(fs[fine]) if fs[fine] else math.nan
+        # the ladder does not show an order (Eca and Hoekstra 2014): faster
+        # than any (monotone, p > P_MAX), 1.25 Delta_M; else 3 Delta_M
+        fast = monotone and math.isfinite(p) and p > P_MAX
+        return (GCI_SAFETY_3 if fast else GCI_SAFETY_2) * spread / abs(fs[i])
 
     def spacing_for(tol):
         """The spacing whose GCI is `tol` (converged ladders only, else NaN)."""

@@ -39,13 +39,19 @@ def test_richardson_recovers_a_known_order(p):
 def test_a_ladder_that_is_not_monotone_is_not_converged():
     r = U.richardson([1.0, 2.0, 3.0], [1.00, 1.05, 1.02])
     assert not r["monotone"] and not r["converged"] and math.isnan(r["order"])
-    # two-rung index with p = 1 and safety 3 against the nearest finer rung
-    assert r["error"](2.0) == pytest.approx(3.0 * 0.05 / (2.0 - 1.0) / 1.00)
-    # the finest rung against its nearest coarser one
-    assert r["error"](1.0) == pytest.approx(3.0 * 0.05 / 1.0 / 1.00)
+    # 3 times the spread of the rungs (Eca and Hoekstra 2014), relative to the rung's value
+    assert r["error"](2.0) == pytest.approx(3.0 * 0.05 / 1.05)
+    assert r["error"](1.0) == pytest.approx(3.0 * 0.05 / 1.00)
     # an order below P_MIN is not convergence either
-    slow = U.richardson([1, 2, 4], [1 + 0.1 * x ** 0.2 for x in (1, 2, 4)])
+    f = [1 + 0.1 * x ** 0.2 for x in (1, 2, 4)]
+    slow = U.richardson([1, 2, 4], f)
     assert slow["monotone"] and slow["order"] == pytest.approx(0.2, rel=1e-6) and not slow["converged"]
+    assert slow["error"](1) == pytest.approx(3.0 * (f[2] - f[0]) / f[0])
+    # faster than any order: 1.25 times the spread
+    g = [1.0 + 0.1 * x ** 6 for x in (1.0, 1.2, 1.44)]
+    fast = U.richardson([1.0, 1.2, 1.44], g)
+    assert fast["monotone"] and fast["order"] > U.P_MAX and not fast["converged"]
+    assert fast["error"](1.0) == pytest.approx(1.25 * (g[2] - g[0]) / g[0])
 
 
 def test_packing_sigma_combination_and_resolution():
