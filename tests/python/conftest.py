@@ -9,6 +9,7 @@ import pytest
 SOURCE_DIR = Path(os.environ.get("COLLAPSE_SOURCE_DIR", Path(__file__).resolve().parents[2]))
 BUILD_DIR = Path(os.environ.get("COLLAPSE_BUILD_DIR", SOURCE_DIR / "build"))
 sys.path.insert(0, str(SOURCE_DIR / "scripts"))
+sys.path.insert(0, str(SOURCE_DIR / "liggghts_plugin" / "calibration"))   # the stiffness calibration
 
 
 @pytest.fixture(scope="session")

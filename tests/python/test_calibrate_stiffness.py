@@ -20,7 +20,7 @@ import sys
 import pytest
 
 from collapse.case import load_case
-from collapse.stiffness import calibrate, effective_modulus, hertz_secant
+from hertz_mindlin_stiffness import calibrate, effective_modulus, hertz_secant
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 BIN = os.path.join(os.environ.get("COLLAPSE_BUILD_DIR", os.path.join(ROOT, "build")), "bin")
@@ -122,7 +122,7 @@ def test_overlaps_relieved_before_the_hertz_run(tmp_path):
     """A packing made with soft springs: grains overlapping each other by 2e-3 d, the base by 1e-3 d and
     the cylinder by 4e-4 d. After relieve_overlaps nothing overlaps, every grain shrank by the same amount
     (the pair overlap: the largest of 2e-3 d, 2 x 1e-3 d, 2 x 4e-4 d), and every grain kept its mass."""
-    from collapse.stiffness import relieve_overlaps
+    from hertz_mindlin_stiffness import relieve_overlaps
     import numpy as np
 
     R, r_i = D / 2, 10 * D
@@ -156,7 +156,7 @@ def test_force_map_of_a_linear_pair_gives_the_hertz_secant(tmp_path):
     """The same stacked pair as above, at the equilibrium of the case's linear springs (pair overlap
     m g / kn, base overlap 2 m g / kn_wall): the force map reads the forces m g and 2 m g back from
     the overlaps and returns Hertz's secant stiffness at them (to round-off), and Mindlin's 8 G* a."""
-    from collapse.stiffness import effective_shear_modulus, mindlin_stiffness
+    from hertz_mindlin_stiffness import effective_shear_modulus, mindlin_stiffness
 
     case = write_case(tmp_path / "pair.toml", 1.0, 10 * D)
     c = load_case(str(case))

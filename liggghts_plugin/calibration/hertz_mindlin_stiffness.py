@@ -45,7 +45,7 @@ from pathlib import Path
 
 import numpy as np
 
-from collapse.case import ROOT, build_dir, load_case
+from collapse.case import build_dir, load_case
 
 PERCENTILES = (5, 25, 50, 75, 95)
 
