@@ -3,11 +3,12 @@
 # law and its sub-models and tallies, the wall geometry, rotational
 # resistance, the energy budget); the fixes written once in engine/ and
 # compiled against each engine (engine/engine_api.h holds the calls in
-# which the two differ); the pairs, which sit on each engine's own contact
-# history, and the registration in src/ (LIGGGHTS: Debian's libliggghts-dev
-# 3.8.0, driver liggghts-collapse; src/ also holds the engine-neutral
-# driver both engines build) and lammps/ (Debian's liblammps-dev 29 Sep
-# 2021, driver lammps-collapse and a plugin).
+# which the two differ); the pair loop written once in contact/ and each
+# engine's pair style, which sits on its own contact history, with the
+# registration in liggghts/ (Debian's libliggghts-dev 3.8.0, driver
+# liggghts-collapse) and lammps/ (Debian's liblammps-dev 29 Sep 2021, driver
+# lammps-collapse and a plugin); driver/ the engine-neutral driver both
+# engines build (the case workflow, packing, checkpoints).
 
 # Header-only physics (no LIGGGHTS/LAMMPS dependency), used by both engines.
 add_library(collapse_contact INTERFACE)
@@ -23,12 +24,13 @@ if(NOT LIGGGHTS_INCLUDE_DIR OR NOT LIGGGHTS_LIBRARY)
 endif()
 
 add_library(collapse_liggghts_styles STATIC
-  src/pair_gran_lsd.cpp
+  liggghts/pair_gran_lsd.cpp
   engine/fix_rotational_resistance.cpp
   engine/fix_wall_expanding_cylinder.cpp
   engine/fix_energy_budget.cpp
-  src/register_styles.cpp)
-target_include_directories(collapse_liggghts_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+  liggghts/register_styles.cpp)
+target_include_directories(collapse_liggghts_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/liggghts ${CMAKE_CURRENT_SOURCE_DIR}/engine
+  ${CMAKE_CURRENT_SOURCE_DIR}/driver)
 # LIGGGHTS' own headers are not -Wall clean: include them as system headers.
 target_include_directories(collapse_liggghts_styles SYSTEM PUBLIC ${LIGGGHTS_INCLUDE_DIR})
 target_link_libraries(collapse_liggghts_styles PUBLIC collapse_contact ${LIGGGHTS_LIBRARY} MPI::MPI_CXX)
@@ -43,8 +45,8 @@ if(COLLAPSE_NATIVE)
 endif()
 target_compile_options(collapse_liggghts_styles PRIVATE -ffp-contract=off)
 
-add_executable(liggghts-collapse src/driver_main.cpp src/collapse_run.cpp src/packing.cpp src/checkpoint.cpp
-  src/engine.cpp)
+add_executable(liggghts-collapse driver/driver_main.cpp driver/collapse_run.cpp driver/packing.cpp
+  driver/checkpoint.cpp driver/engine.cpp)
 target_link_libraries(liggghts-collapse PRIVATE collapse_liggghts_styles collapse_common)
 target_compile_definitions(liggghts-collapse PRIVATE
   COLLAPSE_DEM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")

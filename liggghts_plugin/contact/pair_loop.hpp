@@ -8,7 +8,7 @@
 // its history and tallies, and the force and torque on both grains. A pair
 // that has come apart loses its history.
 //
-// Each engine's pair style (liggghts_plugin/src/pair_gran_lsd.cpp,
+// Each engine's pair style (liggghts_plugin/liggghts/pair_gran_lsd.cpp,
 // liggghts_plugin/lammps/pair_gran_lsd.cpp) only fills a PairLoopView with
 // its own arrays and conventions and hands over its virial tally; the
 // arithmetic is this file's, so both engines do the same operations in the

@@ -46,8 +46,8 @@ if(COLLAPSE_NATIVE)
 endif()
 target_compile_options(collapse_lammps_styles PRIVATE -ffp-contract=off)
 
-add_executable(lammps-collapse ../src/driver_main.cpp ../src/collapse_run.cpp ../src/packing.cpp
-  ../src/checkpoint.cpp ../src/engine.cpp)
+add_executable(lammps-collapse ../driver/driver_main.cpp ../driver/collapse_run.cpp ../driver/packing.cpp
+  ../driver/checkpoint.cpp ../driver/engine.cpp)
 target_link_libraries(lammps-collapse PRIVATE collapse_lammps_styles collapse_common)
 target_compile_definitions(lammps-collapse PRIVATE COLLAPSE_ENGINE="lammps" COLLAPSE_ENGINE_NAME="LAMMPS" COLLAPSE_INSERT_FRACTION=0.15
   COLLAPSE_DEM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")

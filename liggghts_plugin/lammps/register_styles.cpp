@@ -5,7 +5,7 @@
 //   pair  gran/lsd
 //   fix   rotational/resistance, wall/expanding_cylinder, wall/base_plane,
 //         energy/budget
-#include "../src/register_styles.h"
+#include "../driver/register_styles.h"
 
 #include "force.h"
 #include "lammps.h"
