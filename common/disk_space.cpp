@@ -55,6 +55,12 @@ void require_space(const std::string& path, std::uint64_t bytes) {
                 ", " + mib(room) + " " + why + ")");
 }
 
+std::string no_space_advice(const std::string& output, bool have_checkpoint, const std::string& resume_flag) {
+  return output + " keeps its last complete frame: free space and " +
+         (have_checkpoint ? "run the same command with " + resume_flag + " to continue from the last checkpoint"
+                          : std::string("run the same command again (there is no checkpoint yet: the run starts over)"));
+}
+
 void ignore_file_size_signal() { std::signal(SIGXFSZ, SIG_IGN); }
 
 }  // namespace collapse

@@ -33,6 +33,11 @@ std::uint64_t space_for(const std::string& path, std::string* why = nullptr);
 // Throws NoSpace unless `bytes` + kSpaceReserve fit (space_for).
 void require_space(const std::string& path, std::uint64_t bytes);
 
+// What to tell the user after a refusal: "OUTPUT keeps its last complete
+// frame: free space and ..." -- resume with `resume_flag` when a
+// checkpoint exists, else run again.
+std::string no_space_advice(const std::string& output, bool have_checkpoint, const std::string& resume_flag);
+
 // A write past the file-size limit then fails with EFBIG instead of
 // killing the process silently (SIGXFSZ): the run can say so.
 void ignore_file_size_signal();

@@ -111,10 +111,9 @@ int run(const collapse::Case& c, const sph::RunOptions& opt) {
     if (r.status == "completed") std::cerr << ", t_f = " << r.t_f << " s, settled = " << r.settled;
     std::cerr << "\n";
     if (r.status == "failed") {
-      std::cerr << "sph: error: " << r.message << "; " << output << " keeps its last complete frame: free space and "
-                << (std::filesystem::exists(sph::checkpoint_path(output))
-                        ? "run the same command with --resume to continue from the last checkpoint\n"
-                        : "run the same command again (there is no checkpoint yet: the run starts over)\n");
+      std::cerr << "sph: error: " << r.message << "; "
+                << collapse::no_space_advice(output, std::filesystem::exists(sph::checkpoint_path(output)), "--resume")
+                << "\n";
       return 74;
     }
     if (r.status == "diverged") return 3;

@@ -495,11 +495,10 @@ int run_collapse(const Case& c, const std::string& out_dir, const std::string& s
   stage.finish(status, message);
   if (status == RunStatus::failed && message.rfind("no space", 0) == 0) {
     if (me == 0)
-      std::cerr << COLLAPSE_PROGRAM ": error: " << message << "; " << out_dir
-                << "/dem.h5 keeps its last complete frame: free space and "
-                << (std::filesystem::exists(out_dir + "/checkpoint.restart")
-                        ? "run the same command with -resume to continue from the last checkpoint\n"
-                        : "run the same command again (there is no checkpoint yet: the collapse starts over)\n");
+      std::cerr << COLLAPSE_PROGRAM ": error: " << message << "; "
+                << no_space_advice(out_dir + "/dem.h5", std::filesystem::exists(out_dir + "/checkpoint.restart"),
+                                   "-resume")
+                << "\n";
     return 74;
   }
   return status == RunStatus::completed ? 0 : 1;

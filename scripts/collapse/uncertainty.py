@@ -192,9 +192,6 @@ class Uncertainty:
     def absolute(self, solver, column, metric, value):
         return self.rel(solver, column, metric) * abs(value) if math.isfinite(value) else math.nan
 
-    def part_names(self, solver, column):
-        return sorted(self.data.get("columns", {}).get(column, {}).get(solver, {}))
-
     def describe(self):
         """One line per column and solver: the parts and where they come from."""
         out = []
