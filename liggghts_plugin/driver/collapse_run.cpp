@@ -397,8 +397,9 @@ int run_collapse(const Case& c, const std::string& out_dir, const std::string& s
 }  // namespace
 
 int run_case(const std::string& case_path, std::string out_dir, std::string scripts_dir,
-             const std::vector<char*>& liggghts_args, bool resume, bool overwrite) {
+             const std::vector<char*>& liggghts_args, const RunOptions& options) {
   const int me = rank();
+  const bool resume = options.resume, overwrite = options.overwrite;
   Case c;
   try {
     c = load_case(case_path);
@@ -444,6 +445,7 @@ int run_case(const std::string& case_path, std::string out_dir, std::string scri
   pack_setup.args = liggghts_args;
   pack_setup.box_r = g.box_r;
   pack_setup.ins_zhi = g.ins_zhi;
+  pack_setup.store = options.packing_store;
   const Packing packing = obtain_packing(pack_setup, resume);
   return run_collapse(c, out_dir, scripts_dir, liggghts_args, resume, ck, vars, packing, me);
 }

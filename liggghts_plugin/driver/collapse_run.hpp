@@ -13,6 +13,8 @@
 //      energy < settle_ke_fraction E_pi, no wall contact, t >= settle_min_time)
 //      or at t_max. Every checkpoint_every outputs (and on SIGINT/SIGTERM)
 //      a checkpoint: OUT/checkpoint.restart + OUT/checkpoint.txt.
+//      With a packing store (-packings DIR) the packing is also taken from,
+//      or kept in, DIR (packing.hpp).
 //   3. resume (-resume): continues from the last checkpoint, appending to
 //      the same OUT/dem.h5 (rows/frames after the checkpoint are dropped).
 // An OUT/dem.h5 holding the completed run of another case is refused
@@ -25,8 +27,15 @@
 namespace collapse {
 namespace dem {
 
+// How the driver was asked to run a case (its own command-line flags).
+struct RunOptions {
+  bool resume = false;        // -resume
+  bool overwrite = false;     // -overwrite
+  std::string packing_store;  // -packings DIR (packing.hpp); empty: none
+};
+
 int run_case(const std::string& case_path, std::string out_dir, std::string scripts_dir,
-             const std::vector<char*>& liggghts_args, bool resume = false, bool overwrite = false);
+             const std::vector<char*>& liggghts_args, const RunOptions& options = {});
 
 }  // namespace dem
 }  // namespace collapse

@@ -3,10 +3,12 @@
 // liggghts-collapse: LIGGGHTS 3.8 (libliggghts.so) with the project's styles;
 // lammps-collapse: the same driver on LAMMPS (liblammps.so, lammps/ adapters).
 //
-//   liggghts-collapse -case FILE.toml [-out DIR] [-scripts DIR] [-resume] [-overwrite] [stock flags]
+//   liggghts-collapse -case FILE.toml [-out DIR] [-scripts DIR] [-resume] [-overwrite]
+//                     [-packings DIR] [stock flags]
 //       packing + collapse of the case (see collapse_run.hpp); -resume
 //       continues from OUT's last checkpoint; -overwrite replaces a
-//       completed run of another case in OUT
+//       completed run of another case in OUT; -packings takes the packing
+//       from, or keeps it in, the packing store DIR (packing.hpp)
 //   liggghts-collapse --check FILE.toml
 //       prints the resolved case (JSON) and exits
 //   liggghts-collapse [stock flags: -in, -var, -echo, -log, -screen, ...]
@@ -44,15 +46,16 @@ int main(int argc, char** argv) {
 
   // -case/-out/-scripts are ours; everything else goes to LIGGGHTS.
   std::string case_path, out_dir, scripts_dir;
-  bool resume = false, overwrite = false;
+  collapse::dem::RunOptions options;
   std::vector<char*> pass;
   pass.push_back(argv[0]);
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "-case") == 0 && i + 1 < argc) case_path = argv[++i];
     else if (std::strcmp(argv[i], "-out") == 0 && i + 1 < argc) out_dir = argv[++i];
     else if (std::strcmp(argv[i], "-scripts") == 0 && i + 1 < argc) scripts_dir = argv[++i];
-    else if (std::strcmp(argv[i], "-resume") == 0) resume = true;
-    else if (std::strcmp(argv[i], "-overwrite") == 0) overwrite = true;
+    else if (std::strcmp(argv[i], "-resume") == 0) options.resume = true;
+    else if (std::strcmp(argv[i], "-overwrite") == 0) options.overwrite = true;
+    else if (std::strcmp(argv[i], "-packings") == 0 && i + 1 < argc) options.packing_store = argv[++i];
     else pass.push_back(argv[i]);
   }
   // `-screen none` leaves LIGGGHTS' screen pointer NULL, and some stock
@@ -66,7 +69,7 @@ int main(int argc, char** argv) {
 
   int rc = 0;
   if (!case_path.empty()) {
-    rc = collapse::dem::run_case(case_path, out_dir, scripts_dir, pass, resume, overwrite);
+    rc = collapse::dem::run_case(case_path, out_dir, scripts_dir, pass, options);
   } else {
     int pargc = static_cast<int>(pass.size());
     char** pargv = pass.data();

@@ -4,16 +4,21 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
-#include <functional>
 #include <iostream>
+#include <memory>
+#include <thread>
 
 #include "atom.h"
 #include "common/case.hpp"
+#include "common/output_lock.hpp"
 #include "contact/energy_budget.hpp"
 #include "lammps.h"
 #include "update.h"
@@ -23,8 +28,23 @@ namespace dem {
 
 namespace {
 
+// FNV-1a, 64 bits: a name for a text that is the same on every build and
+// machine (std::hash is not promised to be).
+std::string fnv1a64_hex(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char ch : text) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
 // The fingerprint: every variable that changes the packing, the packing
-// scripts' text, the procedure's tag and the -var overrides.
+// scripts' text, the procedure's tag, the -var overrides and the engine.
+// Not the number of processes: a packing made on one process is the column
+// a run on two continues from (packing.json records how many made it).
 std::string packing_key(const PackingSetup& s) {
   std::string key;
   for (auto& kv : s.vars)
@@ -33,8 +53,7 @@ std::string packing_key(const PackingSetup& s) {
         kv.first != "tallies" && kv.first != "volume_limit" && kv.first != "rotres" &&
         kv.first != "mu_r" && kv.first != "eta_r")  // these do not change the packing (rotres_pack does)
       key += kv.first + "=" + kv.second + "\n";
-  key += "pack.in=" + std::to_string(std::hash<std::string>{}(read_text(s.scripts_dir + "/pack.in") +
-                                                               read_text(s.scripts_dir + "/common.in")));
+  key += "pack.in=" + fnv1a64_hex(read_text(s.scripts_dir + "/pack.in") + read_text(s.scripts_dir + "/common.in"));
   key += "\nbox_r=" + fmt(s.box_r) + "\n";
   // the packing procedure of this driver (change the tag when it changes)
   key += "procedure=mu_pack search v3, target " + fmt(s.c->dem.porosity) + "\n";
@@ -42,7 +61,14 @@ std::string packing_key(const PackingSetup& s) {
   for (size_t i = 1; i + 2 < s.args.size(); ++i)  // -var overrides
     if (!strcmp(s.args[i], "-var") || !strcmp(s.args[i], "-v"))
       key += std::string("-var ") + s.args[i + 1] + "=" + s.args[i + 2] + "\n";
+  key += "engine=" COLLAPSE_ENGINE "\n";
   return key;
+}
+
+int processes() {
+  int n = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &n);
+  return n;
 }
 
 // Mean centre height of the spheres (rank-0 data).
@@ -242,7 +268,7 @@ void PackingSearch::write_json(const std::string& key) const {
   js << "{\"particles\": " << n_packed_ << ", \"porosity\": " << fmt(best_.phi)
      << ", \"height\": " << fmt(best_.h) << ", \"h_i\": " << fmt(h_i) << ", \"target_porosity\": " << fmt(target)
      << ", \"mu_pack\": " << fmt(best_.mu) << ", \"settle_time\": " << fmt(best_.t)
-     << ", \"seed\": " << c_.dem.seed << ", \"tries\": [";
+     << ", \"seed\": " << c_.dem.seed << ", \"processes\": " << processes() << ", \"tries\": [";
   for (size_t i = 0; i < tries_.size(); ++i)
     js << (i ? ", " : "") << "{\"mu_pack\": " << fmt(tries_[i].mu) << ", \"porosity\": " << fmt(tries_[i].phi)
        << "}";
@@ -265,6 +291,95 @@ Packing read_packing_json(const std::string& out_dir) {
   return pk;
 }
 
+// The three files of a packing, in OUT and in a store entry.
+const char* const kPackingFiles[] = {"packing.restart", "packing.json", "packing.key"};
+
+// One entry of the packing store (rank 0 only): DIR/<engine>-<hash of the key>.
+class StoreEntry {
+ public:
+  StoreEntry(const std::string& store, const std::string& key)
+      : key_(key), path_(store + "/" COLLAPSE_ENGINE "-" + fnv1a64_hex(key)) {}
+  const std::string& path() const { return path_; }
+
+  // Takes the entry's lock, waiting while another run makes this packing.
+  // false (with a warning) when the store cannot be used at all.
+  bool lock() {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::create_directories(fs::path(path_).parent_path(), ec);
+    bool said = false;
+    while (true) {
+      try {
+        lock_ = std::make_unique<OutputLock>(path_);
+        return true;
+      } catch (const OutputLocked& e) {
+        if (!said) std::cerr << COLLAPSE_PROGRAM ": waiting for the packing store: " << e.what() << "\n";
+        said = true;
+        std::this_thread::sleep_for(std::chrono::seconds(2));
+      } catch (const std::exception& e) {
+        std::cerr << "warning: packing store not used: " << e.what() << "\n";
+        return false;
+      }
+    }
+  }
+  void unlock() { lock_.reset(); }
+
+  // The entry holds this fingerprint's packing.
+  bool holds() const {
+    for (const char* f : kPackingFiles)
+      if (!file_exists(path_ + "/" + f)) return false;
+    return read_text(path_ + "/packing.key") == key_;
+  }
+
+  // Copies the entry into `out_dir`; false when a copy failed.
+  bool copy_to(const std::string& out_dir) const {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    for (const char* f : kPackingFiles) {
+      fs::copy_file(path_ + "/" + f, out_dir + "/" + f, fs::copy_options::overwrite_existing, ec);
+      if (ec) {
+        std::cerr << "warning: packing store: copying " << path_ << "/" << f << " to " << out_dir << ": "
+                  << ec.message() << "; packing anew\n";
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // Stores OUT's packing: copied under a temporary name, then renamed into
+  // place, so that the entry is complete or absent.
+  void store_from(const std::string& out_dir) const {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const std::string tmp = path_ + ".part";
+    fs::remove_all(tmp, ec);
+    fs::create_directories(tmp, ec);
+    for (const char* f : kPackingFiles)
+      if (!ec) fs::copy_file(out_dir + "/" + f, tmp + "/" + f, fs::copy_options::overwrite_existing, ec);
+    if (!ec) fs::remove_all(path_, ec);  // an entry of another key under this name (not expected)
+    if (!ec) fs::rename(tmp, path_, ec);
+    if (ec) {
+      std::cerr << "warning: packing store: " << path_ << " not written (" << ec.message()
+                << "); the run goes on with its own packing\n";
+      fs::remove_all(tmp, ec);
+      return;
+    }
+    std::cerr << COLLAPSE_PROGRAM ": stored the packing as " << path_ << "\n";
+  }
+
+ private:
+  std::string key_, path_;
+  std::unique_ptr<OutputLock> lock_;
+};
+
+// Packs the column (the porosity search) and writes OUT's files.
+Packing make_packing(const PackingSetup& s, const std::string& key) {
+  PackingSearch search(s);
+  const Try best = search.run();
+  if (rank() == 0) search.write_json(key);
+  return Packing{best.phi, best.h};
+}
+
 }  // namespace
 
 Packing obtain_packing(const PackingSetup& s, bool resume) {
@@ -279,16 +394,33 @@ Packing obtain_packing(const PackingSetup& s, bool resume) {
   const bool packing_given = user_var(s.args, "packfile");
   if (packing_given || resume) reuse = 1;
 
+  // not in OUT: from the store, or made and stored
+  std::unique_ptr<StoreEntry> entry;
+  if (!reuse && !s.store.empty() && me == 0) {
+    entry = std::make_unique<StoreEntry>(s.store, key);
+    if (!entry->lock()) entry.reset();
+    if (entry && entry->holds() && entry->copy_to(s.out_dir)) {
+      std::cerr << COLLAPSE_PROGRAM ": packing from the store: " << entry->path() << "\n";
+      reuse = 2;
+      entry.reset();
+    }
+  }
+  MPI_Bcast(&reuse, 1, MPI_INT, 0, MPI_COMM_WORLD);
+
   Packing pk;
   if (!reuse) {
-    PackingSearch search(s);
-    const Try best = search.run();
-    pk.porosity = best.phi;
-    pk.height = best.h;
-    if (me == 0) search.write_json(key);
+    pk = make_packing(s, key);
+    if (entry) entry->store_from(s.out_dir);
+    entry.reset();
   } else if (me == 0) {
-    if (!resume && !packing_given)
+    if (reuse == 1 && !resume && !packing_given) {
       std::cerr << COLLAPSE_PROGRAM ": reusing " << s.out_dir << "/packing.restart\n";
+      // a packing made before the store was used: stored for the next run
+      if (!s.store.empty()) {
+        StoreEntry e(s.store, key);
+        if (e.lock() && !e.holds()) e.store_from(s.out_dir);
+      }
+    }
     pk = read_packing_json(s.out_dir);
   }
   MPI_Bcast(&pk.porosity, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
