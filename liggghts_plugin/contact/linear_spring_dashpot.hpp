@@ -194,7 +194,9 @@ struct LinearSpringDashpot {
 
   // gamma_n given (callers may cache it per m_eff). `shear`: the contact's
   // history_size() values (the tangential spring, then the rolling spring).
-  template <class Tally>
+  // Rolling = false compiles the rolling resistance out (a caller that knows
+  // it is off: the loops of the pair and the walls pay nothing for it).
+  template <class Tally, bool Rolling = true>
   void compute(const ContactKinematics& k, double gamma_n, double* shear, double dt,
                bool update, ContactResult& out, Tally& tally, double weight = 1.0) const {
     const double vn = k.vrel[0] * k.en[0] + k.vrel[1] * k.en[1] + k.vrel[2] * k.en[2];
@@ -222,7 +224,7 @@ struct LinearSpringDashpot {
     out.torque_j[0] = -k.crj * tor0;
     out.torque_j[1] = -k.crj * tor1;
     out.torque_j[2] = -k.crj * tor2;
-    if (rolling.enabled) {
+    if (Rolling && rolling.enabled) {
       const double w_rel[3] = {k.omega_i[0] - k.omega_j[0], k.omega_i[1] - k.omega_j[1],
                                k.omega_i[2] - k.omega_j[2]};
       double M[3];

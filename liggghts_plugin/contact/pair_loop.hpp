@@ -120,14 +120,16 @@ inline void add_forces(const PairLoopView& d, int i, int j, bool owns_j, const C
 
 }  // namespace pair_loop_detail
 
-// `tally_virial(i, j, F, delx, dely, delz)` is the engine's ev_tally_xyz.
-template <class Tally, class VirialTally>
-void pair_loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, VirialTally&& tally_virial) {
+namespace pair_loop_detail {
+
+// The loop, with the rolling resistance compiled in (Rolling) or out.
+template <bool Rolling, class Tally, class VirialTally>
+void loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, VirialTally& tally_virial) {
   namespace pl = pair_loop_detail;
   double cached_meff = -1, cached_gamma = 0;
   ContactKinematics k;
   ContactResult res;
-  const bool rolling = law.rolling.enabled;
+  constexpr bool rolling = Rolling;
   double cached_ri = -1, cached_rj = -1, cached_mi = -1, cached_mj = -1;  // of k.rolling
   double** const x = d.x;
 
@@ -177,11 +179,22 @@ void pair_loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tal
 
       // a pair across a process boundary with newton off is computed on both
       const bool owns_j = d.newton_pair || j < d.nlocal;
-      law.compute(k, cached_gamma, shear, d.dt, d.update_history, res, tally, owns_j ? 1.0 : 0.5);
+      law.template compute<Tally, Rolling>(k, cached_gamma, shear, d.dt, d.update_history, res, tally,
+                                           owns_j ? 1.0 : 0.5);
       if (d.apply) pl::add_forces(d, i, j, owns_j, res);
       if (d.virial) tally_virial(i, j, res.F, delx, dely, delz);
     }
   }
+}
+
+}  // namespace pair_loop_detail
+
+// `tally_virial(i, j, F, delx, dely, delz)` is the engine's ev_tally_xyz.
+// A law without rolling resistance runs the loop that has none compiled in.
+template <class Tally, class VirialTally>
+void pair_loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, VirialTally&& tally_virial) {
+  if (law.rolling.enabled) pair_loop_detail::loop<true>(d, law, tally, tally_virial);
+  else pair_loop_detail::loop<false>(d, law, tally, tally_virial);
 }
 
 }  // namespace contact

@@ -175,6 +175,32 @@ struct ExpandingCylinderWalls {
   template <class Tally>
   void contacts(const ParticleArrays& p, double R, double uw, double dt, bool update,
                 Tally& tally, WallStepSums& s, double& work) const {
+    if (law.rolling.enabled) contacts_pass<true>(p, R, uw, dt, update, tally, s, work);
+    else contacts_pass<false>(p, R, uw, dt, update, tally, s, work);
+  }
+
+ private:
+  // A grain far inside the cylinder touches neither wall: it is told by
+  // one comparison of squares, without the square root, and the rest of
+  // the pass is for the grains that touch. The test is conservative by a
+  // margin far above round-off (1e-9 of r_i - r_p), so a grain it skips is
+  // one the exact test (delta = r + r_p - R > 0) would also find apart:
+  // the forces are those of the full test to the bit.
+  static bool surely_inside(double r2, double R, double ri) {
+    const double inner = R - ri;
+    return inner > 1e-3 * R && r2 < inner * inner * (1.0 - 1e-9);
+  }
+  // A spring out of contact is zero (+0.0 in every value, as the clearing
+  // leaves it): written only when it is not, so that the many grains that
+  // stay apart cost a read, not a store.
+  static void clear_history(double* sh, int nh) {
+    for (int q = 0; q < nh; ++q)
+      if (sh[q] != 0.0 || std::signbit(sh[q])) sh[q] = 0.0;
+  }
+
+  template <bool Rolling, class Tally>
+  void contacts_pass(const ParticleArrays& p, double R, double uw, double dt, bool update,
+                     Tally& tally, WallStepSums& s, double& work) const {
     double cached_m = -1, gamma = 0, cached_m_rolling = -1;
     ContactKinematics k;
     ContactResult res;
@@ -185,62 +211,69 @@ struct ExpandingCylinderWalls {
     for (int i = 0; i < p.n; i++) {
       if (!(p.mask[i] & p.groupbit)) continue;
       const double ri = p.radius[i];
+      double* xi = p.x[i];
+      // which walls this grain touches
+      double rp = 0, delta_c = 0, delta_b = 0, dx = 0, dy = 0;
+      bool on_cylinder = false, on_base = false;
+      if (opt.cylinder) {
+        const double z = xi[2];
+        dx = xi[0] - opt.cx, dy = xi[1] - opt.cy;
+        const double r2 = dx * dx + dy * dy;
+        if (z >= opt.zlo && z <= opt.zhi && !surely_inside(r2, R, ri)) {
+          rp = std::sqrt(r2);
+          delta_c = rp + ri - R;
+          on_cylinder = delta_c > 0 && rp > 0;
+        }
+        if (!on_cylinder) clear_history(&p.shear[i][0], nh);
+      }
+      if (opt.base) {
+        delta_b = opt.z0 + ri - xi[2];
+        on_base = delta_b > 0;
+        if (!on_base) clear_history(&p.shear[i][nh], nh);
+      }
+      if (!on_cylinder && !on_base) continue;
+
       const double m = p.rmass[i];
       if (m != cached_m) { cached_m = m; gamma = law.damping.gamma(m); }
       k.meff = m;
-      if (law.rolling.enabled && (m != cached_m_rolling || ri != cached_r)) {
+      if (Rolling && (m != cached_m_rolling || ri != cached_r)) {
         cached_m_rolling = m;
         cached_r = ri;  // a wall: R* = r_i
         k.rolling = law.rolling.constants(law.normal.kn, ri, rolling_inertia_wall(m, ri));
       }
       k.omega_i[0] = p.omega[i][0]; k.omega_i[1] = p.omega[i][1]; k.omega_i[2] = p.omega[i][2];
-      double* xi = p.x[i];
       double* vi = p.v[i];
 
-      if (opt.cylinder) {
+      if (on_cylinder) {
         double* sh = &p.shear[i][0];
-        const double z = xi[2];
-        const double dx = xi[0] - opt.cx, dy = xi[1] - opt.cy;
-        const double rp = std::sqrt(dx * dx + dy * dy);
-        const double delta = rp + ri - R;
-        if (z >= opt.zlo && z <= opt.zhi && delta > 0 && rp > 0) {
-          const double erx = dx / rp, ery = dy / rp;
-          k.en[0] = -erx; k.en[1] = -ery; k.en[2] = 0;
-          k.deltan = delta;
-          const double vwx = uw * erx, vwy = uw * ery;
-          k.vrel[0] = vi[0] - vwx;
-          k.vrel[1] = vi[1] - vwy;
-          k.vrel[2] = vi[2];
-          k.cri = ri - delta;
-          law.compute(k, gamma, sh, dt, update, res, tally, 1.0);
-          add(p, i, res);
-          if (Tally::enabled && update) work += (res.F[0] * vwx + res.F[1] * vwy) * dt;
-          s.radial_force += res.Fn;
-          s.cylinder_contacts += 1;
-        } else {
-          for (int q = 0; q < nh; ++q) sh[q] = 0;
-        }
+        const double erx = dx / rp, ery = dy / rp;
+        k.en[0] = -erx; k.en[1] = -ery; k.en[2] = 0;
+        k.deltan = delta_c;
+        const double vwx = uw * erx, vwy = uw * ery;
+        k.vrel[0] = vi[0] - vwx;
+        k.vrel[1] = vi[1] - vwy;
+        k.vrel[2] = vi[2];
+        k.cri = ri - delta_c;
+        law.template compute<Tally, Rolling>(k, gamma, sh, dt, update, res, tally, 1.0);
+        add(p, i, res);
+        if (Tally::enabled && update) work += (res.F[0] * vwx + res.F[1] * vwy) * dt;
+        s.radial_force += res.Fn;
+        s.cylinder_contacts += 1;
       }
-      if (opt.base) {
+      if (on_base) {
         double* sh = &p.shear[i][nh];
-        const double delta = opt.z0 + ri - xi[2];
-        if (delta > 0) {
-          k.en[0] = 0; k.en[1] = 0; k.en[2] = 1;
-          k.deltan = delta;
-          k.vrel[0] = vi[0]; k.vrel[1] = vi[1]; k.vrel[2] = vi[2];
-          k.cri = ri - delta;
-          law.compute(k, gamma, sh, dt, update, res, tally, 1.0);
-          add(p, i, res);
-          s.base_force += res.Fn;
-          s.base_contacts += 1;
-        } else {
-          for (int q = 0; q < nh; ++q) sh[q] = 0;
-        }
+        k.en[0] = 0; k.en[1] = 0; k.en[2] = 1;
+        k.deltan = delta_b;
+        k.vrel[0] = vi[0]; k.vrel[1] = vi[1]; k.vrel[2] = vi[2];
+        k.cri = ri - delta_b;
+        law.template compute<Tally, Rolling>(k, gamma, sh, dt, update, res, tally, 1.0);
+        add(p, i, res);
+        s.base_force += res.Fn;
+        s.base_contacts += 1;
       }
     }
   }
 
- private:
   static void add(const ParticleArrays& p, int i, const ContactResult& res) {
     p.f[i][0] += res.F[0]; p.f[i][1] += res.F[1]; p.f[i][2] += res.F[2];
     p.torque[i][0] += res.torque_i[0]; p.torque[i][1] += res.torque_i[1]; p.torque[i][2] += res.torque_i[2];
