@@ -13,6 +13,8 @@ PACKAGES="build-essential cmake git pkg-config
   python3 python3-numpy python3-h5py python3-matplotlib python3-scipy python3-pytest"
 # LAMMPS (lammps-collapse); dpkg-dev unpacks its source package (below)
 PACKAGES="$PACKAGES lammps liblammps-dev dpkg-dev"
+# the LIGGGHTS tutorials, run by tests/dem/test_stock_tutorials.py
+PACKAGES="$PACKAGES liggghts-doc"
 
 missing=""
 for p in $PACKAGES; do

@@ -18,6 +18,8 @@ if(TARGET liggghts-collapse)
     set_tests_properties(dem.${n} PROPERTIES LABELS dem TIMEOUT 300
       ENVIRONMENT "LIGGGHTS_COLLAPSE=$<TARGET_FILE:liggghts-collapse>;COLLAPSE_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endforeach()
+  # the stock tutorials' test exits 77 when liggghts-doc is not installed
+  set_tests_properties(dem.stock_tutorials PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 add_executable(test_dem_rotational_resistance_rate test_rotational_resistance_rate.cpp)

@@ -25,6 +25,10 @@ foreach(t ${LAMMPS_PY_TESTS})
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${n})
   set_tests_properties(lammps.${n} PROPERTIES LABELS lammps TIMEOUT 600 ENVIRONMENT "${_env}")
 endforeach()
+# the stock examples' test reads the examples of the LAMMPS source tree the
+# styles are built against, and exits 77 when they are absent
+set_tests_properties(lammps.stock_examples PROPERTIES SKIP_RETURN_CODE 77
+  ENVIRONMENT "${_env};LAMMPS_EXAMPLES=${COLLAPSE_LAMMPS_SOURCE}/examples")
 
 foreach(n energy_budget mpi resume rolling_between_plates)
   add_test(NAME lammps.dem_${n} COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/dem/test_${n}.py

@@ -1,0 +1,53 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The LIGGGHTS tutorials of Debian's liggghts-doc (packing, contactModels
+in.newModels, cohesion in.cohesion) through Debian's stock `liggghts` and
+through liggghts-collapse: the thermo output must be the same, line for
+line (header and every step's line, to the last digit), with at least
+MIN_LINES lines per tutorial, and so must the final state (a write_data
+appended to the input: every atom's position and velocity).
+
+Shortened for speed, identically for both executables
+(stock_examples.cut_runs): every `run` longer than CAP steps, every
+`run N upto` and `run ${var}` (packing's `run ${growts}`, `run ${relaxts}`)
+becomes `run CAP`, and `thermo N` becomes `thermo THERMO_EVERY`; each
+tutorial still inserts, grows or settles its grains and writes its dumps
+(into a private copy of its folder). Skipped (status 77) only when the
+tutorials (package liggghts-doc, installed by scripts/setup.sh) or the
+stock `liggghts` are absent."""
+import os
+import shutil
+import tempfile
+
+import stock_examples as S
+
+TUTORIALS = os.environ.get("LIGGGHTS_TUTORIALS", "/usr/share/doc/liggghts/examples/LIGGGHTS/Tutorials_public")
+EXAMPLES = [("packing", "in.packing"), ("contactModels", "in.newModels"), ("cohesion", "in.cohesion")]
+CAP, THERMO_EVERY, MIN_LINES = 5000, 100, 50
+DRIVER = os.path.abspath(os.environ.get("LIGGGHTS_COLLAPSE") or os.path.join(
+    os.environ.get("COLLAPSE_BUILD_DIR", "build"), "bin", "liggghts-collapse"))
+
+
+def main():
+    stock = shutil.which("liggghts")
+    if stock is None:
+        S.skip("no stock `liggghts` executable on PATH (Debian package liggghts)")
+    missing = [f"{d}/{i}" for d, i in EXAMPLES
+               if not any(os.path.exists(os.path.join(TUTORIALS, d, i + z)) for z in ("", ".gz"))]
+    if missing:
+        S.skip(f"LIGGGHTS tutorials not found in {TUTORIALS} ({', '.join(missing)}): "
+               "Debian package liggghts-doc (scripts/setup.sh installs it)")
+    assert os.path.exists(DRIVER), f"{DRIVER} not built"
+    work = tempfile.mkdtemp(prefix="stock_tutorials_")
+    for d, i in EXAMPLES:
+        name = f"{d}/{i}"
+        a, ta, fa = S.run_example(stock, os.path.join(TUTORIALS, d), i, CAP, THERMO_EVERY, work)
+        b, tb, fb = S.run_example(DRIVER, os.path.join(TUTORIALS, d), i, CAP, THERMO_EVERY, work)
+        S.compare(name, a, b, MIN_LINES, fa, fb)
+        print(f"{name}: {len(a)} thermo lines and the final state identical (liggghts {ta:.1f} s, liggghts-collapse {tb:.1f} s); "
+              f"last: {a[-1].strip()}")
+    shutil.rmtree(work, ignore_errors=True)
+    print("OK")
+
+
+if __name__ == "__main__":
+    main()
