@@ -278,14 +278,32 @@ def _rotational_resistance_fix(case):
     return f"fix rr all rotational/resistance {rr} dt_ref {dv['rotational_resistance_dt_ref']}"
 
 
-def hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, workdir, relieved=False, mu_pack=0.0):
+def relax_chunks(dt, t_min, t_max, chunk, relieved):
+    """The chunks of `chunk` steps that each phase of the Hertz run takes at least and at most
+    ({phase: (n_min, n_max)}, in run order), as hertz_script loops them: every phase runs at least
+    n_min chunks (t_min) and stops at the first chunk after that where the column is at rest; the
+    fall (relieved packings only) at most half of t_max, the packing-friction phase a quarter, the
+    case-friction phase t_max."""
+    n_min, n_max = max(1, int(math.ceil(t_min / dt / chunk))), max(1, int(math.ceil(t_max / dt / chunk)))
+    phases = {}
+    if relieved:
+        phases["fall"] = (n_min, max(n_min, n_max // 2))
+    phases["packing"] = (n_min, max(n_min, n_max // 4))
+    phases["frictional"] = (n_min, n_max)
+    return phases
+
+
+def hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, workdir, relieved=False, mu_pack=0.0,
+                 probe_steps=None):
     """The Hertz-Mindlin relaxation at rest, then the per-contact dumps (pp.txt, atoms.txt).
     relieved: the grains were shrunk (relieve_overlaps) and stand apart by up to the shrink; they
     first fall onto each other and the base without the background damping (under it they would
     sink at its terminal speed, g / (2 ratio omega) = 0.3 mm/s in the paper columns).
     mu_pack: the friction the packing was made with (its packing.json), which holds the packing's
     structure while the overlaps re-equilibrate; frictionless grains would compact a packing made
-    with friction (a paper column, mu_pack = 0.13: 60 % of the weight still sinking after 5 ms)."""
+    with friction (a paper column, mu_pack = 0.13: 60 % of the weight still sinking after 5 ms).
+    probe_steps: the same set-up, then only probe_steps steps of phase 1 and no dumps (the timed
+    probe of estimate_hertz_run)."""
     d, dv = case["dem"], case["derived"]["dem"]
     ntypes = data_types(data)
     wall = ntypes  # the last type: the walls' material
@@ -312,8 +330,8 @@ def hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, workdir, reli
     # the base force alone is met for an instant when the bottom layer lands and the rest still falls
     fall = ("# 0: the shrunk grains fall together, undamped, until they rest on the base\n"
             f"variable landed equal (abs(c_fbase-v_weight)<0.02*v_weight)*(v_ekin<{1e-5 * E_pi})\n"
-            + relax("fall", "landed", max(n_min, n_max // 2)) if relieved else "")
-    return HEADER + f"""hard_particles yes
+            + relax("fall", "landed", max(n_min, n_max // 2)) if relieved and probe_steps is None else "")
+    setup = HEADER + f"""hard_particles yes
 read_data {data}
 neighbor {0.1 * d['d_p']} bin
 neigh_modify delay 0
@@ -347,7 +365,10 @@ thermo {chunk}
 # packing's structure; the damping stays on in 2: it changes no state at
 # rest, only how fast the column gets there
 {fall}fix visc all viscous {viscous_damping(case)}
-{relax("packing", "quiet1", max(n_min, n_max // 4))}
+"""
+    if probe_steps is not None:
+        return setup + f"run {int(probe_steps)}\n"
+    return setup + f"""{relax("packing", "quiet1", max(n_min, n_max // 4))}
 # 2: the case's friction (pair, walls); the tangential springs load from here
 {friction}{pairs(dv['mu'], case['derived']['wall']['mu'])}
 {relax("frictional", "quiet", n_max)}
@@ -365,6 +386,187 @@ def _run(cmd, cwd):
         raise RuntimeError(" ".join(map(str, cmd)) + f" failed (status {p.returncode}):\n" +
                            p.stdout[-3000:] + p.stderr[-3000:])
     return p
+
+
+# ---------------------------------------------------------------- what the Hertz run costs
+LOOP_TIME = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
+
+
+# The probe's first steps run faster than the rest of the run: on the medium a = 0.55 column
+# (2026-12-21, 1 914 grains, 155 000 steps) the engine's rate per 500-step chunk fell from
+# 13.5e6 grain-steps/s over the first chunks to 6.1e6 at the end at the same neighbour count (the
+# contacts close again as the column resettles), 1.30 times the probe's 9.5e6 on average; the upper
+# bound of the estimate allows for that with this margin (the lower bound, the fastest case, not).
+RATE_MARGIN = 1.5
+
+
+class CostLimitExceeded(RuntimeError):
+    """The Hertz run's estimate is above the limit and the tool will not fall back to the force map
+    (method hertz_run asked for, or a packing not known to be the case's); .estimate holds it."""
+
+    def __init__(self, message, estimate):
+        super().__init__(message)
+        self.estimate = estimate
+
+
+def estimate_hertz_run(driver, case, data, dt, t_min, t_max, ke_fraction, chunk, workdir, relieved, mu_pack,
+                       probe_steps=200):
+    """What the Hertz run will cost, before it starts.
+
+    The run's length is not known in advance: each phase stops at the first chunk after t_min where the
+    column is at rest, at the latest at its share of t_max (relax_chunks). Its bounds in steps, S_min and
+    S_max, times the grains N are its work in grain-steps. The rate, grain-steps per second, is measured
+    on this machine by a timed probe: the same script (same packing, contacts, walls, step) run for
+    probe_steps steps of its first phase (200: a longer probe is no better, the steps after the first few
+    hundred run up to twice as fast while the Hertz contacts push the column apart: on the medium
+    a = 0.55 column a 1 568-step probe gave 1.7e7 grain-steps/s, the 200-step probe 7.8e6 and 9.5e6,
+    the whole run 7.3e6); the rate is N probe_steps / (the engine's own "Loop time", the
+    time stepping took, without reading the data and setting up), and the set-up (the rest of the
+    probe's wall time) is counted once more. The times are then bounds too: at least
+    `min_s` = set-up + S_min N / rate, at most `max_s` = set-up + RATE_MARGIN S_max N / rate (t_max
+    reached; the margin for the rate falling after the probe's first steps, RATE_MARGIN). Measured
+    against the runs: docs/results/stiffness.md."""
+    probe_dir = Path(workdir) / "probe"
+    probe_dir.mkdir(parents=True, exist_ok=True)
+    script = probe_dir / "probe.in"
+    script.write_text(hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, probe_dir,
+                                   relieved=relieved, mu_pack=mu_pack, probe_steps=probe_steps))
+    t0 = time.time()
+    p = _run([driver, "-in", str(script), "-echo", "none", "-log", str(probe_dir / "probe.log")], str(probe_dir))
+    wall = time.time() - t0
+    loops = [(float(m.group(1)), int(m.group(3)), int(m.group(4))) for m in LOOP_TIME.finditer(p.stdout)]
+    if not loops or sum(l[1] for l in loops) == 0:
+        raise RuntimeError(f"the Hertz probe ({script}) printed no loop time:\n" + p.stdout[-2000:])
+    loop_s = sum(l[0] for l in loops)
+    grain_steps = sum(l[1] * l[2] for l in loops)
+    n = loops[-1][2]
+    rate = grain_steps / max(loop_s, 1e-9)
+    setup_s = max(0.0, wall - loop_s)
+    phases = relax_chunks(dt, t_min, t_max, chunk, relieved)
+    s_min = chunk * sum(a for a, _b in phases.values())
+    s_max = chunk * sum(b for _a, b in phases.values())
+    return {"grains": n, "dt": dt, "t_min": t_min, "t_max": t_max, "steps_min": s_min, "steps_max": s_max,
+            "phases_max_steps": {k: chunk * b for k, (_a, b) in phases.items()},
+            "grain_steps_min": s_min * n, "grain_steps_max": s_max * n,
+            "probe": {"steps": sum(l[1] for l in loops), "loop_s": loop_s, "wall_s": wall},
+            "rate_grain_steps_per_s": rate, "setup_s": setup_s,
+            "min_s": setup_s + s_min * n / rate, "max_s": setup_s + RATE_MARGIN * s_max * n / rate,
+            "rate_margin": RATE_MARGIN,
+            "how": f"steps {s_min}..{s_max} (t_min..t_max, the at-rest test decides) x {n} grains at the rate "
+                   f"of a timed {probe_steps}-step probe of the same script (upper bound x {RATE_MARGIN})"}
+
+
+def minutes_text(seconds):
+    """A duration for people: seconds, minutes or hours."""
+    if seconds < 90:
+        return f"{seconds:.0f} s"
+    if seconds < 5400:
+        return f"{seconds / 60:.1f} min"
+    return f"{seconds / 3600:.1f} h"
+
+
+def _int(n):
+    """An integer with its thousands apart: 999 000."""
+    return f"{n:,}".replace(",", " ")
+
+
+def estimate_text(e):
+    """The estimate in one line."""
+    return (f"{_int(e['steps_min'])} to {_int(e['steps_max'])} steps (t_min {e['t_min']:.3g} s to t_max "
+            f"{e['t_max']:.3g} s; the at-rest test decides) x {_int(e['grains'])} grains = "
+            f"{e['grain_steps_min']:.3g} to {e['grain_steps_max']:.3g} grain-steps; at "
+            f"{e['rate_grain_steps_per_s']:.3g} grain-steps/s (a {e['probe']['steps']}-step probe, "
+            f"{e['probe']['wall_s']:.1f} s): {minutes_text(e['min_s'])} to {minutes_text(e['max_s'])}")
+
+
+class HertzProgress:
+    """Reads the Hertz run's screen output as it streams: the thermo lines (step atoms ke c_rke c_fbase
+    c_fcyl v_weight, every chunk) and the RELAXED lines that end each phase; every `every` seconds it
+    logs the step, the phase, the kinetic energy against the at-rest threshold, the elapsed time and the
+    most time left: the remaining steps of the phase and of the phases after it at their t_max share,
+    at the rate of this run over its last WINDOW seconds (the rate falls as the run goes on)."""
+
+    WINDOW = 60.0
+
+    def __init__(self, estimate, E_pi, ke_fraction, log, every=15.0):
+        self.e, self.E_pi, self.ke_fraction, self.log, self.every = estimate, E_pi, ke_fraction, log, every
+        self.phases = list(estimate["phases_max_steps"])
+        self.done = {}               # phase -> step it ended at
+        self.t0 = time.time()
+        self.last_log = self.t0
+        self.first = None            # (time, step) of the first thermo line
+        self.history = []            # (time, step) of every thermo line
+        self.step, self.ekin = 0, None
+        self.lines = []              # every line, for the RELAXED parse and the error message
+
+    def phase(self):
+        return next((p for p in self.phases if p not in self.done), self.phases[-1])
+
+    def max_left_steps(self):
+        cur = self.phase()
+        start = max(self.done.values(), default=0)
+        m = self.e["phases_max_steps"]
+        later = self.phases[self.phases.index(cur) + 1:]
+        return max(0, start + m[cur] - self.step) + sum(m[p] for p in later)
+
+    def feed(self, line):
+        self.lines.append(line)
+        w = line.split()
+        r = re.match(r"RELAXED (\w+) steps (\d+)", line)
+        if r:
+            self.done[r.group(1)] = int(r.group(2))
+            return
+        if len(w) == 7 and w[0].isdigit():
+            try:
+                ke, rke = float(w[2]), float(w[3])
+            except ValueError:
+                return
+            self.step, self.ekin = int(w[0]), ke + rke
+            now = time.time()
+            if self.first is None:
+                self.first = (now, self.step)
+            self.history.append((now, self.step))
+            if now - self.last_log >= self.every:
+                self.last_log = now
+                self.log(self.text(now))
+
+    def text(self, now):
+        t_first, s_first = next(((t, st) for t, st in self.history if now - t <= self.WINDOW), self.first)
+        if now - t_first < 1e-6:
+            t_first, s_first = self.first
+        rate = (self.step - s_first) / max(now - t_first, 1e-9)   # steps/s, over the window
+        left = self.max_left_steps() / rate if rate > 0 else float("inf")
+        cur = self.phase()
+        target = self.ke_fraction * (100 if cur == "packing" else 1) * self.E_pi
+        ek = "" if self.ekin is None else f", E_k/E_pi {self.ekin / self.E_pi:.2g} (at rest below {target / self.E_pi:.0e})"
+        return (f"  Hertz run: step {_int(self.step)} of at most {_int(self.e['steps_max'])}, phase {cur}{ek}; "
+                f"{minutes_text(now - self.t0)} elapsed, at most {minutes_text(left)} left")
+
+
+def _run_streaming(cmd, cwd, progress):
+    """Run cmd, its screen output (stdout and stderr) fed line by line to progress.feed as it comes."""
+    p = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1)
+    for line in p.stdout:
+        progress.feed(line.rstrip("\n"))
+    rc = p.wait()
+    out = "\n".join(progress.lines)
+    if rc != 0:
+        raise RuntimeError(" ".join(map(str, cmd)) + f" failed (status {rc}):\n" + out[-3000:])
+    return out
+
+
+def packing_has_case_stiffness(case, packing):
+    """Whether a packing restart was made with the case's linear stiffnesses (its packing.key: kn and
+    kn_wall as the contact springs ran them), as the force map requires; False when unknown."""
+    key = Path(packing).parent / "packing.key"
+    if not key.exists():
+        return False
+    vals = dict(l.split("=", 1) for l in key.read_text().splitlines() if "=" in l)
+    dv = case["derived"]["dem"]
+    try:
+        return all(abs(float(vals[k]) / dv[c] - 1) < 1e-9 for k, c in (("kn", "kn_contact"), ("kn_wall", "kn_wall_contact")))
+    except (KeyError, ValueError, ZeroDivisionError):
+        return False
 
 
 def _last_frame(path, ncols):
@@ -484,13 +686,23 @@ def pack(case_path, case, out_dir, driver):
 
 
 def calibrate(case_path, out_dir, packing=None, driver=None, dt_fraction=0.04, t_min=None, t_max=None,
-              ke_fraction=1e-9, nbins=5, relieve=False, method="hertz_run", log=print):
+              ke_fraction=1e-9, nbins=5, relieve=False, method="hertz_run", log=print, max_minutes=None,
+              hertz_command=None, progress_every=15.0, probe_steps=200):
     """The whole measurement; returns the result dictionary (also written to out_dir/stiffness.json).
-    method: "hertz_run" (the column relaxed with Hertz-Mindlin contacts, the measurement) or
+    method: "hertz_run" (the column relaxed with Hertz-Mindlin contacts, the measurement),
     "force_map" (the linear packing's contact forces mapped through Hertz-Mindlin theory, force_map:
-    seconds instead of minutes to hours, an approximation the README compares with the run)."""
-    if method not in ("hertz_run", "force_map"):
-        raise ValueError(f"method = {method!r}: allowed hertz_run, force_map")
+    seconds instead of minutes to hours, an approximation the README compares with the run), or
+    "auto": the Hertz run where its estimate (estimate_hertz_run, logged before it starts) is within
+    max_minutes, else the force map, if the packing is known to be made with the case's stiffnesses.
+    max_minutes (None: no limit): the most the Hertz run may take by its estimate's upper bound; above
+    it, method hertz_run (or auto without a usable packing) raises CostLimitExceeded with the estimate
+    and the command that forces the run, hertz_command(minutes) (a string; None: no command named).
+    During the Hertz run the progress (step, phase, kinetic energy, most time left) is logged every
+    progress_every seconds."""
+    if method not in ("auto", "hertz_run", "force_map"):
+        raise ValueError(f"method = {method!r}: allowed auto, hertz_run, force_map")
+    if max_minutes is not None and not max_minutes > 0:
+        raise ValueError(f"max_minutes = {max_minutes!r}: allowed (0, inf]")
     t0 = time.time()
     case = load_case(case_path)
     driver = str(driver or build_dir() / "bin" / "liggghts-collapse")
@@ -511,12 +723,20 @@ def calibrate(case_path, out_dir, packing=None, driver=None, dt_fraction=0.04, t
     else:
         data = out / "hertz_packing.data"
         restart_to_data(driver, packing, data, out)
-    if method == "force_map":
+    def by_force_map(extra=None):
         t1 = time.time()
         c = force_map(case, data)
         timing["force_map_s"] = time.time() - t1
-        return _result(case_path, case, packing, c, {"method": "force_map"}, timing, t0, out, nbins)
-    shrink, worst = relieve_overlaps(data, case["geometry"]["r_i"]) if relieve else (0.0, None)
+        return _result(case_path, case, packing, c, {"method": "force_map", **(extra or {})}, timing, t0, out,
+                       nbins)
+
+    if method == "force_map":
+        return by_force_map()
+    # the Hertz run's own copy of the packing (relieve_overlaps shrinks its grains; the force map, if
+    # the estimate sends the tool there, needs the packing's own overlaps)
+    hdata = out / "hertz_run.data"
+    hdata.write_text(Path(data).read_text())
+    shrink, worst = relieve_overlaps(hdata, case["geometry"]["r_i"]) if relieve else (0.0, None)
     if shrink > 0:
         log(f"grains shrunk by {shrink:.3g} m ({shrink / case['dem']['d_p']:.3g} d_p): the packing's overlaps "
             f"(largest {worst['particle_particle']:.3g} m) relieved")
@@ -531,14 +751,35 @@ def calibrate(case_path, out_dir, packing=None, driver=None, dt_fraction=0.04, t
     t_min = t_min if t_min is not None else 10 * 2 * math.pi / column_frequency(case)
     t_max = t_max if t_max is not None else max(0.02, 50 * t_min)
     chunk = 500
-    (out / "hertz.in").write_text(hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, out,
-                                                   relieved=shrink > 0, mu_pack=mu_pack))
-    log(f"Hertz-Mindlin relaxation (dt = {dt:.4g} s) ...")
     t1 = time.time()
-    p = _run([driver, "-in", str(out / "hertz.in"), "-echo", "none", "-log", str(out / "hertz.log")], str(out))
+    est = estimate_hertz_run(driver, case, hdata, dt, t_min, t_max, ke_fraction, chunk, out, shrink > 0, mu_pack,
+                             probe_steps=probe_steps)
+    timing["estimate_s"] = time.time() - t1
+    log(f"Hertz-Mindlin relaxation (dt = {dt:.4g} s), estimate: {estimate_text(est)}")
+    if max_minutes is not None and est["max_s"] > 60 * max_minutes:
+        force = hertz_command(int(math.ceil(est["max_s"] / 60 * 1.2))) if hertz_command else None
+        over = (f"the Hertz run may take up to {minutes_text(est['max_s'])} (at least {minutes_text(est['min_s'])}), "
+                f"above the limit of {max_minutes:g} min")
+        if method == "auto" and packing_has_case_stiffness(case, packing):
+            log(f"{over}: the force map of the packing's contact forces instead (seconds)"
+                + (f"; to run the Hertz run anyway: {force}" if force else ""))
+            return by_force_map({"hertz_run_estimate": est, "max_minutes": max_minutes})
+        why = ("" if method == "hertz_run" else
+               f"; the force map needs a packing made with the case's stiffnesses, and {packing} is not known "
+               "to be one (its packing.key does not name them)")
+        raise CostLimitExceeded(f"{over}{why}: not run" + (f". To run it anyway: {force}" if force else ""), est)
+    (out / "hertz.in").write_text(hertz_script(case, hdata, dt, t_min, t_max, ke_fraction, chunk, out,
+                                               relieved=shrink > 0, mu_pack=mu_pack))
+    log("Hertz-Mindlin relaxation ...")
+    t1 = time.time()
+    prog = HertzProgress(est, case["derived"]["dem"]["potential_energy"], ke_fraction, log, every=progress_every)
+    stdout = _run_streaming([driver, "-in", str(out / "hertz.in"), "-echo", "none", "-log", str(out / "hertz.log")],
+                            str(out), prog)
     timing["hertz_s"] = time.time() - t1
-    phases = {m.group(1): int(m.group(2)) for m in re.finditer(r"RELAXED (\w+) steps (\d+) ekin (\S+)", p.stdout)}
-    m = list(re.finditer(r"RELAXED (\w+) steps (\d+) ekin (\S+)", p.stdout))
+    log(f"Hertz-Mindlin relaxation done: {_int(prog.step)} steps in {minutes_text(timing['hertz_s'])} "
+        f"(estimate {minutes_text(est['min_s'])} to {minutes_text(est['max_s'])})")
+    phases = {m.group(1): int(m.group(2)) for m in re.finditer(r"RELAXED (\w+) steps (\d+) ekin (\S+)", stdout)}
+    m = list(re.finditer(r"RELAXED (\w+) steps (\d+) ekin (\S+)", stdout))
     steps, ekin = (int(m[-1].group(2)), float(m[-1].group(3))) if m and m[-1].group(1) == "frictional" else (None, None)
     c = contacts(_last_frame(out / "pp.txt", PP_COLUMNS), _last_frame(out / "atoms.txt", 17),
                  case["geometry"]["r_i"])
@@ -548,7 +789,8 @@ def calibrate(case_path, out_dir, packing=None, driver=None, dt_fraction=0.04, t
            "kinetic_energy_over_E_pi": ekin / case["derived"]["dem"]["potential_energy"] if ekin is not None else None,
            "at_rest": bool(ekin is not None and ekin < ke_fraction * case["derived"]["dem"]["potential_energy"]),
            "overlap_relief": {"diameter_change": shrink, "over_d_p": shrink / case["dem"]["d_p"],
-                              "largest_overlaps_of_the_packing": worst}}
+                              "largest_overlaps_of_the_packing": worst},
+           "estimate": est}
     return _result(case_path, case, packing, c, run, timing, t0, out, nbins)
 
 
