@@ -22,6 +22,7 @@
 #include <cmath>
 
 #include "common/formulas.hpp"
+#include "contact/cap_test.hpp"
 #include "contact/rolling_resistance_epsd_ai2011.hpp"
 
 namespace collapse {
@@ -99,13 +100,20 @@ struct TangentialHistory {
       shear[1] -= rsht * en[1];
       shear[2] -= rsht * en[2];
     }
-    const double shrmag = std::sqrt(shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
+    const double s2 = shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2];
     Ft[0] = -(kt * shear[0]);
     Ft[1] = -(kt * shear[1]);
     Ft[2] = -(kt * shear[2]);
-    const double Ft_shear = kt * shrmag;
     const double Ft_friction = mu * std::fabs(Fn);
-    if (Ft_shear > Ft_friction) {
+    // the Coulomb test kt |s| > mu |Fn|, with |s|'s square root only where it can decide
+    double shrmag = 0, Ft_shear = 0;
+    bool sliding = false;
+    if (!surely_below_cap(kt * kt * s2, Ft_friction)) {
+      shrmag = std::sqrt(s2);
+      Ft_shear = kt * shrmag;
+      sliding = Ft_shear > Ft_friction;
+    }
+    if (sliding) {
       if (shrmag != 0.0) {
         const double ratio = Ft_friction / Ft_shear;
         Ft[0] *= ratio;
@@ -131,8 +139,8 @@ struct TangentialHistory {
             weight, gammat * (vtr[0] * vtr[0] + vtr[1] * vtr[1] + vtr[2] * vtr[2]) * dt);
     }
     if (Tally::enabled) {
-      const double s2 = shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2];
-      tally.add_elastic(weight, 0.5 * kt * s2);
+      const double s2_now = sliding ? shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2] : s2;
+      tally.add_elastic(weight, 0.5 * kt * s2_now);
     }
   }
 };

@@ -39,6 +39,8 @@
 
 #include <cmath>
 
+#include "contact/cap_test.hpp"
+
 namespace collapse {
 namespace contact {
 
@@ -85,9 +87,16 @@ struct RollingResistanceEPSD {
       const double mn = m[0] * en[0] + m[1] * en[1] + m[2] * en[2];
       for (int k = 0; k < 3; ++k) m[k] -= mn * en[k] + c.kr * wr[k] * dt;
     }
-    const double mag = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+    const double mag2 = m[0] * m[0] + m[1] * m[1] + m[2] * m[2];
     const double cap = c.lever * std::fabs(Fn);
-    if (mag > cap) {
+    // the cap test |M_k| > M_m, with the square root only where it can decide
+    double mag = 0;
+    bool at_cap = false;
+    if (!surely_below_cap(mag2, cap)) {
+      mag = std::sqrt(mag2);
+      at_cap = mag > cap;
+    }
+    if (at_cap) {
       // at full mobilisation: the spring rolls plastically at the cap, no dashpot
       const double ratio = mag > 0 ? cap / mag : 0.0;
       for (int k = 0; k < 3; ++k) M[k] = m[k] * ratio;
@@ -104,7 +113,7 @@ struct RollingResistanceEPSD {
       }
     }
     if (Tally::enabled) {
-      const double s2 = m[0] * m[0] + m[1] * m[1] + m[2] * m[2];
+      const double s2 = at_cap ? m[0] * m[0] + m[1] * m[1] + m[2] * m[2] : mag2;
       tally.add_elastic(weight, 0.5 * s2 * c.inv_kr);
     }
   }

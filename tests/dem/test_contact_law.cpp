@@ -122,3 +122,38 @@ TEST(ContactLaw, NoTallyGivesSameForces) {
   }
   EXPECT_GT(t1.elastic, 0);
 }
+
+// The cap test without the square root (contact/cap_test.hpp) never calls
+// a contact inside its cap that the exact test fl(k fl(sqrt(s.s))) > F
+// finds beyond it: on random springs, and on springs placed within a few
+// ulps of the cap on either side (where a plain comparison of squares
+// would disagree with the exact test).
+TEST(ContactLaw, CapTestWithoutSquareRootAgreesWithTheExactTest) {
+  using collapse::contact::surely_below_cap;
+  unsigned long long state = 12345;
+  auto uniform = [&state]() {  // 64-bit LCG, uniform in [0, 1)
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
+  };
+  long disagreements = 0, near = 0, skipped = 0;
+  for (int n = 0; n < 2000000; ++n) {
+    const double k = std::pow(10.0, 4 * uniform() - 2);     // 0.01 .. 100
+    const double F = std::pow(10.0, 8 * uniform() - 8);     // 1e-8 .. 1
+    const double s[3] = {uniform() - 0.5, uniform() - 0.5, uniform() - 0.5};
+    double s2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
+    // scale the spring to sit at the cap, then a few ulps off it (half the draws)
+    double scale = F / (k * std::sqrt(s2));
+    if (n % 2) scale *= 1.0 + (uniform() - 0.5) * 1e-14;
+    else scale *= 0.5 + uniform();
+    const double t[3] = {s[0] * scale, s[1] * scale, s[2] * scale};
+    s2 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
+    const bool exact_beyond = k * std::sqrt(s2) > F;
+    const bool skip = surely_below_cap(k * k * s2, F);
+    if (skip) ++skipped;
+    if (n % 2) ++near;
+    if (skip && exact_beyond) ++disagreements;
+  }
+  EXPECT_EQ(disagreements, 0);
+  EXPECT_GT(near, 900000);
+  EXPECT_GT(skipped, 400000);  // the far-inside draws do skip the square root
+}
