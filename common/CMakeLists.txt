@@ -17,7 +17,7 @@ add_custom_target(collapse_git_version
   COMMENT "" VERBATIM)
 
 add_library(collapse_common STATIC
-  case.cpp disk_space.cpp output.cpp output_lock.cpp progress.cpp
+  case.cpp case_schema.cpp case_resolve.cpp case_limits.cpp case_serialise.cpp disk_space.cpp output.cpp output_lock.cpp progress.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/case_schema_embed.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/git_version.cpp)
 add_dependencies(collapse_common collapse_git_version)

@@ -21,6 +21,10 @@
 
 #include "common/formulas.hpp"
 
+#include "common/drucker_prager_matching.hpp"
+#include "common/p_wave_speed.hpp"
+#include "common/pfc_automatic_timestep.hpp"
+
 namespace collapse {
 
 class CaseError : public std::runtime_error {
@@ -114,7 +118,6 @@ struct DemParams {
 
 enum class Kernel { cubic_spline, wendland_c2 };
 enum class SlipCondition { no_slip, free_slip };
-enum class DpMatching { plane_strain, compression_cone, extension_cone };
 
 struct SphParams {
   double dx = 0, bulk_modulus = 5e6, poisson = 0.3, density = 1540;
@@ -196,24 +199,8 @@ double sph_lattice_top(double h_i, double dx);
 // /proc/meminfo, bytes; 0 where unknown).
 double available_memory_bytes();
 
-// The speed of sound of the SPH continuum: the P-wave speed
-// sqrt((K + 4G/3) / rho), the fastest signal of linear elasticity (the speed
-// tests/sph/test_elastic_wave.cpp measures). The time step, the artificial
-// viscosity and the divergence guard all use it.
-double p_wave_speed(double bulk_modulus, double shear_modulus, double density);
-
-// PFC3D's automatic time step (stiffness constraint) for one grain of mass m
-// and radius r with linear contacts of normal and shear stiffness kn, ks:
-//   safety * min( sqrt(m / k_tran), sqrt(I / k_rot) ),
-//   k_tran = Z kn, k_rot = Z ks r^2, I = 2/5 m r^2,
-// with Z = kPfcCoordination contacts and safety = kPfcSafetyFactor
-// (docs/case_format.md gives the source and says what is assumed).
-constexpr double kPfcCoordination = 9.0;
-constexpr double kPfcSafetyFactor = 0.8;
-double pfc_auto_timestep(double mass, double radius, double kn, double ks);
-
-// Drucker-Prager constants (alpha_phi, k_c) from friction angle and cohesion.
-void drucker_prager_constants(DpMatching m, double phi_deg, double cohesion,
-                              double& alpha_phi, double& k_c);
+// The equations the case library derives with, each in its own header
+// (included here for the callers of this interface): p_wave_speed.hpp,
+// pfc_automatic_timestep.hpp, drucker_prager_matching.hpp.
 
 }  // namespace collapse

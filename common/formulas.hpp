@@ -12,6 +12,10 @@
 
 #include <cmath>
 
+// the grain's inertia and K0 have their own headers; here for the callers
+#include "common/earth_pressure_at_rest_Jaky1944.hpp"
+#include "common/sphere_inertia.hpp"
+
 namespace collapse {
 namespace formulas {
 
@@ -35,15 +39,6 @@ inline double contact_time(double meff, double kn, double gamma_n) {
   const double g = gamma_n / (2.0 * meff);
   return kPi / std::sqrt(kn / meff - g * g);
 }
-
-// Moment of inertia of a solid sphere of mass m and radius r: 2/5 m r^2.
-inline double sphere_inertia(double m, double r) { return 0.4 * m * r * r; }
-
-// Jaky's (1944) coefficient of earth pressure at rest, K0 = 1 - sin(phi)
-// (phi the friction angle in degrees): the lateral stress of a column at
-// rest, sigma_xx = sigma_yy = K0 sigma_zz (the SPH initial stress and the
-// wall particles' lateral stress).
-inline double earth_pressure_at_rest_jaky(double phi_deg) { return 1.0 - std::sin(phi_deg * kPi / 180.0); }
 
 // Radius of the expanding confining cylinder at time t: r(t) = r_i + u_r t.
 inline double wall_radius(double r_i, double u_r, double t) { return r_i + u_r * t; }

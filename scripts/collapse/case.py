@@ -67,6 +67,21 @@ def _extension():
     return _EXT
 
 
+def drucker_prager_constants(matching: str, phi_deg: float, cohesion: float) -> tuple[float, float]:
+    """(alpha_phi, k_c) of the Drucker-Prager cone matched to Mohr-Coulomb
+    (plane_strain, compression_cone or extension_cone): the solver's own
+    formula, common/drucker_prager_matching.hpp."""
+    return tuple(_extension().drucker_prager_constants(matching, float(phi_deg), float(cohesion)))
+
+
+def mohr_coulomb_angles(alpha_phi: float) -> tuple[float, float]:
+    """(phi_c, phi_e) in degrees: the friction angles of the Mohr-Coulomb
+    pyramids whose compression and extension corners the Drucker-Prager cone
+    alpha_phi passes through (the inverse of the meridian matchings,
+    common/drucker_prager_matching.hpp)."""
+    return tuple(_extension().mohr_coulomb_angles(float(alpha_phi)))
+
+
 def load_case(path) -> dict:
     """Read, validate and resolve a case file with the C++ library. Raises CaseError."""
     ok, text = _extension().resolve(str(path))

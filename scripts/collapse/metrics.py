@@ -146,20 +146,12 @@ def reference_angles(case, derived=None):
 
 
 def mohr_coulomb_angles(alpha_phi):
-    """(phi_c, phi_e) in degrees: the friction angles of the Mohr-Coulomb
-    pyramids whose compression (phi_c) and extension (phi_e) corners the
-    Drucker-Prager cone f = alpha_phi I_1 + sqrt(J_2) - k_c passes through.
-    On the compression meridian a cone through the corners of the Mohr-Coulomb
-    pyramid of angle phi has alpha = 2 sin phi / (sqrt 3 (3 - sin phi)), on
-    the extension meridian 2 sin phi / (sqrt 3 (3 + sin phi)); inverted:
-    sin phi = 3 sqrt 3 alpha / (2 +- sqrt 3 alpha). A cone matched in plane
-    strain at phi = 30 deg has alpha = 0.160 and meets 21.4 deg in triaxial
-    compression and 28.9 deg in extension: a 3-D repose angle between them."""
-    r3a = math.sqrt(3.0) * alpha_phi
-    sc = 3.0 * r3a / (2.0 + r3a)
-    se = 3.0 * r3a / (2.0 - r3a) if r3a < 2.0 else math.inf
-    deg = lambda x: math.degrees(math.asin(x)) if x <= 1.0 else 90.0  # noqa: E731
-    return deg(sc), deg(se)
+    """(phi_c, phi_e) in degrees: the Mohr-Coulomb angles the SPH
+    Drucker-Prager cone meets on the compression and extension meridians,
+    from the case library's one definition (common/drucker_prager_matching.hpp,
+    through collapse.case)."""
+    from collapse.case import mohr_coulomb_angles as inverse  # the compiled case library
+    return inverse(alpha_phi)
 
 
 def mass_radius(x, y, mass, fraction=MASS_RUNOUT_FRACTION):

@@ -400,3 +400,21 @@ def test_reference_angles_follow_the_case():
     t = math.tan(math.radians(30.0))
     pc, pe = M.mohr_coulomb_angles(t / math.sqrt(9 + 12 * t * t))
     assert (round(pc, 1), round(pe, 1)) == (21.4, 28.9)
+
+
+@pytest.mark.parametrize("phi", [20.0, 35.0])
+def test_the_matching_and_its_inverse_are_the_case_librarys(phi):
+    """Python reaches both directions of the Drucker-Prager matching through
+    the case module (common/drucker_prager_matching.hpp, one definition): the
+    solver's cone through the compression / extension corners gives back
+    phi on that meridian, and a matching the library does not have is an
+    error naming the key's choices."""
+    from collapse import case as C
+    a_c, k_c = C.drucker_prager_constants("compression_cone", phi, 1000.0)
+    a_e, _ = C.drucker_prager_constants("extension_cone", phi, 1000.0)
+    assert C.mohr_coulomb_angles(a_c)[0] == pytest.approx(phi, abs=1e-12)
+    assert C.mohr_coulomb_angles(a_e)[1] == pytest.approx(phi, abs=1e-12)
+    s = math.sin(math.radians(phi))
+    assert k_c == pytest.approx(6 * 1000.0 * math.cos(math.radians(phi)) / (math.sqrt(3) * (3 - s)), rel=1e-15)
+    with pytest.raises(ValueError, match="plane_strain, compression_cone, extension_cone"):
+        C.drucker_prager_constants("triaxial", phi, 0.0)
