@@ -316,10 +316,6 @@ def hertz_script(case, data, dt, t_min, t_max, ke_fraction, chunk, workdir, reli
 
     E_pi = dv["potential_energy"]
     rotres = _rotational_resistance_fix(case)
-    cols = " ".join(f"c_cpp[{i}]" for i in range(1, PP_COLUMNS + 1))
-    acols = ("id x y z radius f_force_cyl[1] f_force_cyl[2] f_force_cyl[3] f_history_cyl[1] f_history_cyl[2] "
-             "f_history_cyl[3] f_force_base[1] f_force_base[2] f_force_base[3] f_history_base[1] "
-             "f_history_base[2] f_history_base[3]")
     n_min, n_max = max(1, int(math.ceil(t_min / dt / chunk))), max(1, int(math.ceil(t_max / dt / chunk)))
 
     def relax(tag, quiet, nmax):
@@ -372,9 +368,22 @@ thermo {chunk}
 # 2: the case's friction (pair, walls); the tangential springs load from here
 {friction}{pairs(dv['mu'], case['derived']['wall']['mu'])}
 {relax("frictional", "quiet", n_max)}
-dump dpp all local 1 {workdir}/pp.txt {cols}
+{_contact_dumps(workdir)}"""
+
+
+# The columns of the grains' dump: position, radius, and each wall's force and history.
+ATOM_COLUMNS = ("id x y z radius f_force_cyl[1] f_force_cyl[2] f_force_cyl[3] f_history_cyl[1] f_history_cyl[2] "
+                "f_history_cyl[3] f_force_base[1] f_force_base[2] f_force_base[3] f_history_base[1] "
+                "f_history_base[2] f_history_base[3]")
+
+
+def _contact_dumps(workdir):
+    """The end of the Hertz script: every contact (pp.txt) and every grain with its wall contacts
+    (atoms.txt), at full precision, in one step."""
+    cols = " ".join(f"c_cpp[{i}]" for i in range(1, PP_COLUMNS + 1))
+    return f"""dump dpp all local 1 {workdir}/pp.txt {cols}
 dump_modify dpp format "{' '.join(['%.17g'] * PP_COLUMNS)}"
-dump dat all custom 1 {workdir}/atoms.txt {acols}
+dump dat all custom 1 {workdir}/atoms.txt {ATOM_COLUMNS}
 dump_modify dat format "%d {' '.join(['%.17g'] * 16)}"
 run 0
 """
@@ -714,15 +723,8 @@ def calibrate(case_path, out_dir, packing=None, driver=None, dt_fraction=0.04, t
         packing = pack(case_path, case, out, driver)
         timing["packing_s"] = time.time() - t0
     packing = Path(packing).resolve()
-    if packing.suffix == ".data":
-        data = out / "hertz_packing.data"
-        text = packing.read_text()
-        if re.search(r"^\s*(\d+) atom types", text, flags=re.M).group(1) == "1":
-            text = re.sub(r"^(\s*)1 atom types", r"\g<1>2 atom types", text, count=1, flags=re.M)
-        data.write_text(text)
-    else:
-        data = out / "hertz_packing.data"
-        restart_to_data(driver, packing, data, out)
+    data = _packing_data(packing, driver, out)
+
     def by_force_map(extra=None):
         t1 = time.time()
         c = force_map(case, data)
@@ -747,7 +749,6 @@ def calibrate(case_path, out_dir, packing=None, driver=None, dt_fraction=0.04, t
     dt = hertz_step(case, dt_fraction)
     # long enough for elastic waves to cross the column many times: the
     # kinetic energy test decides when the column is at rest
-    h = case["geometry"]["h_i"]
     t_min = t_min if t_min is not None else 10 * 2 * math.pi / column_frequency(case)
     t_max = t_max if t_max is not None else max(0.02, 50 * t_min)
     chunk = 500
@@ -757,19 +758,48 @@ def calibrate(case_path, out_dir, packing=None, driver=None, dt_fraction=0.04, t
     timing["estimate_s"] = time.time() - t1
     log(f"Hertz-Mindlin relaxation (dt = {dt:.4g} s), estimate: {estimate_text(est)}")
     if max_minutes is not None and est["max_s"] > 60 * max_minutes:
-        force = hertz_command(int(math.ceil(est["max_s"] / 60 * 1.2))) if hertz_command else None
-        over = (f"the Hertz run may take up to {minutes_text(est['max_s'])} (at least {minutes_text(est['min_s'])}), "
-                f"above the limit of {max_minutes:g} min")
-        if method == "auto" and packing_has_case_stiffness(case, packing):
-            log(f"{over}: the force map of the packing's contact forces instead (seconds)"
-                + (f"; to run the Hertz run anyway: {force}" if force else ""))
+        if _over_the_limit(est, max_minutes, method, case, packing, hertz_command, log):
             return by_force_map({"hertz_run_estimate": est, "max_minutes": max_minutes})
-        why = ("" if method == "hertz_run" else
-               f"; the force map needs a packing made with the case's stiffnesses, and {packing} is not known "
-               "to be one (its packing.key does not name them)")
-        raise CostLimitExceeded(f"{over}{why}: not run" + (f". To run it anyway: {force}" if force else ""), est)
     (out / "hertz.in").write_text(hertz_script(case, hdata, dt, t_min, t_max, ke_fraction, chunk, out,
                                                relieved=shrink > 0, mu_pack=mu_pack))
+    return _hertz_run(case_path, case, packing, driver, out, est, dt, ke_fraction, shrink, worst, mu_pack, timing,
+                      t0, nbins, log, progress_every)
+
+
+def _packing_data(packing, driver, out):
+    """The packing as the data file the Hertz scripts read (two atom types): a
+    data file copied, a restart file converted by the engine."""
+    data = out / "hertz_packing.data"
+    if packing.suffix == ".data":
+        text = packing.read_text()
+        if re.search(r"^\s*(\d+) atom types", text, flags=re.M).group(1) == "1":
+            text = re.sub(r"^(\s*)1 atom types", r"\g<1>2 atom types", text, count=1, flags=re.M)
+        data.write_text(text)
+    else:
+        restart_to_data(driver, packing, data, out)
+    return data
+
+
+def _over_the_limit(est, max_minutes, method, case, packing, hertz_command, log):
+    """The Hertz run's estimate is above max_minutes: True when the force map
+    is to be used instead (method auto, a packing of the case's stiffnesses),
+    else CostLimitExceeded with the estimate and the command that forces it."""
+    force = hertz_command(int(math.ceil(est["max_s"] / 60 * 1.2))) if hertz_command else None
+    over = (f"the Hertz run may take up to {minutes_text(est['max_s'])} (at least {minutes_text(est['min_s'])}), "
+            f"above the limit of {max_minutes:g} min")
+    if method == "auto" and packing_has_case_stiffness(case, packing):
+        log(f"{over}: the force map of the packing's contact forces instead (seconds)"
+            + (f"; to run the Hertz run anyway: {force}" if force else ""))
+        return True
+    why = ("" if method == "hertz_run" else
+           f"; the force map needs a packing made with the case's stiffnesses, and {packing} is not known "
+           "to be one (its packing.key does not name them)")
+    raise CostLimitExceeded(f"{over}{why}: not run" + (f". To run it anyway: {force}" if force else ""), est)
+
+
+def _hertz_run(case_path, case, packing, driver, out, est, dt, ke_fraction, shrink, worst, mu_pack, timing, t0,
+               nbins, log, progress_every):
+    """Runs out/hertz.in with progress lines and measures its contacts."""
     log("Hertz-Mindlin relaxation ...")
     t1 = time.time()
     prog = HertzProgress(est, case["derived"]["dem"]["potential_energy"], ke_fraction, log, every=progress_every)
