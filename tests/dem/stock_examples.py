@@ -129,3 +129,20 @@ def compare(name, stock, ours, min_lines, final_stock, final_ours):
     for i, (a, b) in enumerate(zip(fa, fb)):
         assert a == b, f"{name}: final data file line {i + 2} differs:\n  stock : {a}\n  driver: {b}"
     assert len(fa) == len(fb), f"{name}: final data files of {len(fa)} and {len(fb)} lines"
+
+
+def compare_all(stock, driver, examples_dir, examples, cap, thermo_every, min_lines, labels, prefix):
+    """Runs each (folder, input) of `examples` under examples_dir with the
+    stock executable and with the project's driver, and compares them
+    (compare); labels = (stock name, driver name) for the report."""
+    assert os.path.exists(driver), f"{driver} not built"
+    work = tempfile.mkdtemp(prefix=prefix)
+    for d, i in examples:
+        name = f"{d}/{i}"
+        a, ta, fa = run_example(stock, os.path.join(examples_dir, d), i, cap, thermo_every, work)
+        b, tb, fb = run_example(driver, os.path.join(examples_dir, d), i, cap, thermo_every, work)
+        compare(name, a, b, min_lines, fa, fb)
+        print(f"{name}: {len(a)} thermo lines and the final state identical ({labels[0]} {ta:.1f} s, "
+              f"{labels[1]} {tb:.1f} s); last: {a[-1].strip()}")
+    shutil.rmtree(work, ignore_errors=True)
+    print("OK")

@@ -16,7 +16,6 @@ tutorials (package liggghts-doc, installed by scripts/setup.sh) or the
 stock `liggghts` are absent."""
 import os
 import shutil
-import tempfile
 
 import stock_examples as S
 
@@ -36,17 +35,7 @@ def main():
     if missing:
         S.skip(f"LIGGGHTS tutorials not found in {TUTORIALS} ({', '.join(missing)}): "
                "Debian package liggghts-doc (scripts/setup.sh installs it)")
-    assert os.path.exists(DRIVER), f"{DRIVER} not built"
-    work = tempfile.mkdtemp(prefix="stock_tutorials_")
-    for d, i in EXAMPLES:
-        name = f"{d}/{i}"
-        a, ta, fa = S.run_example(stock, os.path.join(TUTORIALS, d), i, CAP, THERMO_EVERY, work)
-        b, tb, fb = S.run_example(DRIVER, os.path.join(TUTORIALS, d), i, CAP, THERMO_EVERY, work)
-        S.compare(name, a, b, MIN_LINES, fa, fb)
-        print(f"{name}: {len(a)} thermo lines and the final state identical (liggghts {ta:.1f} s, liggghts-collapse {tb:.1f} s); "
-              f"last: {a[-1].strip()}")
-    shutil.rmtree(work, ignore_errors=True)
-    print("OK")
+    S.compare_all(stock, DRIVER, TUTORIALS, EXAMPLES, CAP, THERMO_EVERY, MIN_LINES, ("liggghts", "liggghts-collapse"), "stock_tutorials_")
 
 
 if __name__ == "__main__":

@@ -19,7 +19,6 @@ tilt, the turned and rotating drum). Skipped (status 77) only when the
 examples (the LAMMPS source package) or the stock `lmp` are absent."""
 import os
 import shutil
-import tempfile
 
 import stock_examples as S
 
@@ -39,17 +38,7 @@ def main():
     if missing:
         S.skip(f"LAMMPS examples not found in {EXAMPLES_DIR} ({', '.join(missing)}): the Debian source "
                "package of lammps, which scripts/setup.sh unpacks into third_party/lammps-src")
-    assert os.path.exists(DRIVER), f"{DRIVER} not built"
-    work = tempfile.mkdtemp(prefix="stock_examples_")
-    for d, i in EXAMPLES:
-        name = f"{d}/{i}"
-        a, ta, fa = S.run_example(stock, os.path.join(EXAMPLES_DIR, d), i, CAP, THERMO_EVERY, work)
-        b, tb, fb = S.run_example(DRIVER, os.path.join(EXAMPLES_DIR, d), i, CAP, THERMO_EVERY, work)
-        S.compare(name, a, b, MIN_LINES, fa, fb)
-        print(f"{name}: {len(a)} thermo lines and the final state identical (lmp {ta:.1f} s, lammps-collapse {tb:.1f} s); "
-              f"last: {a[-1].strip()}")
-    shutil.rmtree(work, ignore_errors=True)
-    print("OK")
+    S.compare_all(stock, DRIVER, EXAMPLES_DIR, EXAMPLES, CAP, THERMO_EVERY, MIN_LINES, ("lmp", "lammps-collapse"), "stock_examples_")
 
 
 if __name__ == "__main__":

@@ -36,3 +36,35 @@ def load_script(name):
     mod = importlib.util.module_from_spec(spec)
     loader.exec_module(mod)
     return mod
+
+
+# The calibration tests' tiny DEM column: the base material, d_p = 0.32 mm,
+# softened contacts, no wall, a 0.01 s run.
+CALIBRATION_D = 3.2e-4
+
+
+def write_calibration_case(path, a, r_i):
+    """Writes the calibration tests' tiny case (aspect ratio a, radius r_i) to path."""
+    path.write_text(f"""include = "{SOURCE_DIR}/cases/base/material.toml"
+name = "{path.stem}"
+[geometry]
+r_i = {r_i!r}
+aspect_ratio = {a!r}
+[wall]
+kind = "none"
+[run]
+t_max = 0.01
+output_interval = 0.005
+end = "time"
+checkpoint_every = 0
+[dem]
+d_p = {CALIBRATION_D!r}
+kn = 1450.0
+ks = 1200.0
+kn_wall = 1300.0
+ks_wall = 1100.0
+dt_fraction = 0.05
+[sph]
+dx = {CALIBRATION_D!r}
+""")
+    return path

@@ -25,6 +25,7 @@ import sys
 
 import pytest
 
+from conftest import CALIBRATION_D, write_calibration_case
 from hertz_mindlin_stiffness import calibrate, relax_chunks
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -33,36 +34,14 @@ DRIVER = os.path.join(BIN, "liggghts-collapse")
 TOOL = os.path.join(ROOT, "scripts", "calibrate_stiffness")
 pytestmark = pytest.mark.skipif(not os.path.exists(DRIVER), reason="liggghts-collapse not built")
 
-D = 3.2e-4
+D = CALIBRATION_D
 
 
 @pytest.fixture(scope="module")
 def column(tmp_path_factory):
     """A tiny column's case and the tool's own packing of it (with its packing.key)."""
     base = tmp_path_factory.mktemp("cost")
-    case = base / "tiny.toml"
-    case.write_text(f"""include = "{ROOT}/cases/base/material.toml"
-name = "tiny"
-[geometry]
-r_i = {3 * D!r}
-aspect_ratio = 1.0
-[wall]
-kind = "none"
-[run]
-t_max = 0.01
-output_interval = 0.005
-end = "time"
-checkpoint_every = 0
-[dem]
-d_p = {D!r}
-kn = 1450.0
-ks = 1200.0
-kn_wall = 1300.0
-ks_wall = 1100.0
-dt_fraction = 0.05
-[sph]
-dx = {D!r}
-""")
+    case = write_calibration_case(base / "tiny.toml", 1.0, 3 * D)
     calibrate(str(case), str(base / "first"), driver=DRIVER, method="force_map", log=lambda s: None)
     restart = base / "first" / "packing" / "packing.restart"
     assert restart.exists() and (restart.parent / "packing.key").exists()

@@ -20,6 +20,7 @@ import sys
 import pytest
 
 from collapse.case import load_case
+from conftest import CALIBRATION_D, write_calibration_case
 from hertz_mindlin_stiffness import calibrate, effective_modulus, hertz_secant
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -27,33 +28,11 @@ BIN = os.path.join(os.environ.get("COLLAPSE_BUILD_DIR", os.path.join(ROOT, "buil
 DRIVER = os.path.join(BIN, "liggghts-collapse")
 pytestmark = pytest.mark.skipif(not os.path.exists(DRIVER), reason="liggghts-collapse not built")
 
-D = 3.2e-4
+D = CALIBRATION_D
 
 
 def write_case(path, a, r_i):
-    path.write_text(f"""include = "{ROOT}/cases/base/material.toml"
-name = "{path.stem}"
-[geometry]
-r_i = {r_i!r}
-aspect_ratio = {a!r}
-[wall]
-kind = "none"
-[run]
-t_max = 0.01
-output_interval = 0.005
-end = "time"
-checkpoint_every = 0
-[dem]
-d_p = {D!r}
-kn = 1450.0
-ks = 1200.0
-kn_wall = 1300.0
-ks_wall = 1100.0
-dt_fraction = 0.05
-[sph]
-dx = {D!r}
-""")
-    return path
+    return write_calibration_case(path, a, r_i)
 
 
 def write_pair(path, z1, z2, types):
