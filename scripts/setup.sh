@@ -15,6 +15,11 @@ PACKAGES="build-essential cmake git pkg-config
 PACKAGES="$PACKAGES lammps liblammps-dev dpkg-dev"
 # the LIGGGHTS tutorials, run by tests/dem/test_stock_tutorials.py
 PACKAGES="$PACKAGES liggghts-doc"
+# scripts/render (tests/python/test_render.py): ParaView's pvbatch, an X
+# server for it to draw into, ffmpeg for the movies. Measured 2026-12-21 on
+# top of the packages above: 178 packages, 84 MB download, 809 MiB installed,
+# 66 - 71 s (apt-get install --no-install-recommends)
+PACKAGES="$PACKAGES python3-paraview xvfb ffmpeg"
 
 missing=""
 for p in $PACKAGES; do

@@ -24,6 +24,11 @@ foreach(t ${PY_TESTS})
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t})
   set_tests_properties(py.${n} PROPERTIES ENVIRONMENT "${PY_ENV}" LABELS python)
 endforeach()
+# scripts/render in real ParaView: exits 77 (skipped, with the reason) when
+# pvbatch or xvfb-run is not installed
+if(TEST py.test_render)
+  set_tests_properties(py.test_render PROPERTIES SKIP_RETURN_CODE 77 LABELS "python;render" TIMEOUT 600)
+endif()
 
 foreach(half dem sph lammps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${half}/CMakeLists.txt)

@@ -177,6 +177,17 @@ def _case_for(cases, a):
     return None
 
 
+def final_frame_index(rf, t_f):
+    """Index into rf.frames of the frame that shows the final deposit: the
+    first frame at or after the deposit formed (t_f, metrics.run_metrics),
+    the last frame when t_f is unknown or later than every frame."""
+    if _finite(t_f):
+        later = [f.index for f in rf.frames if f.time >= t_f * (1 - 1e-9)]
+        if later:
+            return later[0]
+    return len(rf.frames) - 1 if rf.frames else -1
+
+
 # ---------------------------------------------------------------- figures
 def _side_view(ax, path, solver, which, title):
     """Particles with |y| < slab of one frame, to scale, in units of r_i."""
@@ -218,10 +229,9 @@ def fig_side(results_dir, case, a, fname, loaded):
     for j, solver in enumerate(shown):
         m = loaded.get((solver, case)) if case else None
         final = -1
-        if m is not None and _finite(m["t_f"]):
+        if m is not None:
             with RunFile(m["path"]) as rf:
-                later = [f.index for f in rf.frames if f.time >= m["t_f"] * (1 - 1e-9)]
-            final = later[0] if later else -1
+                final = final_frame_index(rf, m["t_f"])
         for i, (which, lab) in enumerate(((0, "initial"), (final, "final"))):
             ax = axes[i][j]
             if m is None:
