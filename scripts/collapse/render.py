@@ -170,8 +170,9 @@ def fit_camera(points, pad, view, width, height):
         up = _unit(np.array([0.0, 0.0, 1.0]) - fwd[2] * fwd)
     right = np.cross(fwd, up)
     aspect = width / height
-    # the drawing uses 80 % of the height and 72 % of the width (margins: title, colour bar)
-    fy, fx = 0.80, 0.72
+    # margins in pixels: the title line above, the colour bar (render_pvbatch.BAR_PX) on the right
+    fy = min(0.9, max(0.6, 1 - 60 / height))
+    fx = min(0.85, max(0.5, 1 - 140 / width))
     if view == "side":
         u, v = points @ right, points @ up
         u0, u1, v0, v1 = u.min() - pad, u.max() + pad, v.min() - pad, v.max() + pad

@@ -34,6 +34,7 @@ from vtkmodules.util import numpy_support
 from vtkmodules.vtkCommonCore import vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 
+BAR_PX = 125    # the colour bar's distance from the right edge, pixels
 COLORMAPS = {"displacement": "Viridis (matplotlib)", "plastic_strain": "Plasma (matplotlib)"}
 
 
@@ -112,8 +113,11 @@ def main(job_path):
             bar.Visibility = 1
             bar.WindowLocation = "Any Location"
             bar.Orientation = "Vertical"
-            bar.Position = [0.87, 0.12]
-            bar.ScalarBarLength = 0.6
+            # BAR_PX from the right edge, the title above the bar (the camera leaves the room)
+            bar.Position = [1 - BAR_PX / w, 0.1]
+            bar.ScalarBarLength = 0.7
+            bar.ScalarBarThickness = 14
+            bar.HorizontalTitle = 1
             bar.TitleColor = bar.LabelColor = [0.0, 0.0, 0.0]
             bar.TitleFontSize, bar.LabelFontSize = 13, 12
             bar.RangeLabelFormat = "%-#.3g"
