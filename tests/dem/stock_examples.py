@@ -25,6 +25,12 @@ SKIP = 77  # CTest's SKIP_RETURN_CODE for these tests
 FINAL = "final.data"  # the state at the end of the cut example
 
 
+def driver_path(env_name, program):
+    """The project's driver under test: $env_name, else the build's bin/program."""
+    return os.path.abspath(os.environ.get(env_name) or os.path.join(
+        os.environ.get("COLLAPSE_BUILD_DIR", "build"), "bin", program))
+
+
 def skip(reason):
     """Leave the test as skipped (CTest SKIP_RETURN_CODE 77) with its reason."""
     print(f"SKIPPED: {reason}")

@@ -22,8 +22,7 @@ import stock_examples as S
 TUTORIALS = os.environ.get("LIGGGHTS_TUTORIALS", "/usr/share/doc/liggghts/examples/LIGGGHTS/Tutorials_public")
 EXAMPLES = [("packing", "in.packing"), ("contactModels", "in.newModels"), ("cohesion", "in.cohesion")]
 CAP, THERMO_EVERY, MIN_LINES = 5000, 100, 50
-DRIVER = os.path.abspath(os.environ.get("LIGGGHTS_COLLAPSE") or os.path.join(
-    os.environ.get("COLLAPSE_BUILD_DIR", "build"), "bin", "liggghts-collapse"))
+DRIVER = S.driver_path("LIGGGHTS_COLLAPSE", "liggghts-collapse")
 
 
 def main():

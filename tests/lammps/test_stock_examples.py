@@ -26,8 +26,7 @@ EXAMPLES_DIR = os.environ.get("LAMMPS_EXAMPLES") or os.path.join(
     os.environ.get("COLLAPSE_SOURCE_DIR", "."), "third_party", "lammps-src", "examples")
 EXAMPLES = [("pour", "in.pour"), ("granular", "in.pour.drum"), ("granular", "in.pour.flatwall")]
 CAP, THERMO_EVERY, MIN_LINES = 2000, 100, 20
-DRIVER = os.path.abspath(os.environ.get("LAMMPS_COLLAPSE") or os.path.join(
-    os.environ.get("COLLAPSE_BUILD_DIR", "build"), "bin", "lammps-collapse"))
+DRIVER = S.driver_path("LAMMPS_COLLAPSE", "lammps-collapse")
 
 
 def main():

@@ -54,6 +54,21 @@ def _lattice(surface, rmax, hmax, dx):
     return np.vstack([p for p in pts if len(p)])
 
 
+def write_frame_datasets(g, solver, pos, size, plastic_strain=None):
+    """A frame's datasets at rest (docs/output_schema.md): positions, and the
+    DEM's radius and spin or the SPH's density, stress and plastic strain."""
+    n = len(pos)
+    g["position"] = pos
+    g["velocity"] = np.zeros_like(pos)
+    if solver == "dem":
+        g["radius"] = np.full(n, 0.5 * size)
+        g["angular_velocity"] = np.zeros((n, 3))
+    else:
+        g["density"] = np.full(n, 1540.0)
+        g["stress"] = np.zeros((n, 6))
+        g["plastic_strain"] = np.zeros(n) if plastic_strain is None else plastic_strain
+
+
 def write_fake_run(path, solver, a, theta=30.0, n_frames=5, n_series=21, status="completed",
                    size=None, ragged=False, half_frame=False, t_f=None):
     """A run file whose deposit moves from the column (t = 0) to the geometric
@@ -91,16 +106,7 @@ def write_fake_run(path, solver, a, theta=30.0, n_frames=5, n_series=21, status=
             g = frames.create_group(f"{k:06d}")
             g.attrs["time"] = t
             g.attrs["step"] = int(1000 * t)
-            g["position"] = pos
-            g["velocity"] = np.zeros_like(pos)
-            n = len(pos)
-            if solver == "dem":
-                g["radius"] = np.full(n, 0.5 * size)
-                g["angular_velocity"] = np.zeros((n, 3))
-            else:
-                g["density"] = np.full(n, 1540.0)
-                g["stress"] = np.zeros((n, 6))
-                g["plastic_strain"] = np.zeros(n)
+            write_frame_datasets(g, solver, pos, size)
         f.attrs["particles"] = len(pos)
         if half_frame:   # killed while writing the next frame
             g = frames.create_group(f"{n_frames:06d}")

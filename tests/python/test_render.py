@@ -35,7 +35,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 if HERE not in sys.path:
     sys.path.insert(0, HERE)
-from fake_run import R_I, write_fake_run  # noqa: E402
+from fake_run import R_I, write_fake_run, write_frame_datasets  # noqa: E402
 
 RENDER = os.path.join(ROOT, "scripts", "render")
 A = 1.0
@@ -60,18 +60,9 @@ def _move_final(path, solver):
         g = f["frames"][names[-1]]
         x1 = x0 * np.array([SPREAD, SPREAD, 1 / SPREAD ** 2])
         x1[:, 2] += 0.5 * SIZE * (1 - 1 / SPREAD ** 2)      # the lowest layer stays on the base
-        n = len(x0)
         for name in list(g):
             del g[name]
-        g["position"] = x1
-        g["velocity"] = np.zeros_like(x1)
-        if solver == "dem":
-            g["radius"] = np.full(n, 0.5 * SIZE)
-            g["angular_velocity"] = np.zeros((n, 3))
-        else:
-            g["density"] = np.full(n, 1540.0)
-            g["stress"] = np.zeros((n, 6))
-            g["plastic_strain"] = np.hypot(x1[:, 0], x1[:, 1]) / R_I
+        write_frame_datasets(g, solver, x1, SIZE, np.hypot(x1[:, 0], x1[:, 1]) / R_I)
     return x0
 
 
