@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # The standalone SPH solver: library sph_core (used by the tests) and the
 # executable `sph`.
-add_library(sph_core STATIC solver.cpp integrator_predictor_corrector.cpp run.cpp)
+add_library(sph_core STATIC solver.cpp pair_loop.cpp integrator_predictor_corrector.cpp run.cpp)
 target_include_directories(sph_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sph_core PUBLIC collapse_common OpenMP::OpenMP_CXX Eigen3::Eigen)
 target_compile_options(sph_core PRIVATE -O3 -march=native)
@@ -13,7 +13,10 @@ add_executable(sph_bench bench_main.cpp)
 target_link_libraries(sph_bench PRIVATE sph_core)
 # The pair loop is written over small arrays (stress sums, forces, velocity
 # gradients); packing them into vector registers costs more shuffles than it
-# saves (measured: 15-25 % slower on the a = 2.0 column), so solver.cpp, which
-# composes the pair functions into that loop, is compiled without SLP
-# vectorization.
-set_source_files_properties(solver.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
+# saves (measured: 15-25 % slower on the a = 2.0 column), so pair_loop.cpp,
+# which composes the pair functions into that loop, is compiled without SLP
+# vectorization. So is solver.cpp, which held the loop before: its boundary
+# refresh evaluates the artificial stress of the mirrors, and vectorized code
+# contracts multiply-adds into FMAs (-march=native) differently, which
+# changed the results of a cohesive case in the last bits.
+set_source_files_properties(pair_loop.cpp solver.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)

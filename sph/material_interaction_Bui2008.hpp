@@ -12,7 +12,7 @@
 // forces). The same building blocks (pair geometry, stress force, velocity
 // gradient) serve the boundary pairs of ghost_base_Bui2008.hpp and
 // dynamic_boundary_Crespo2007.hpp. Everything here is inline: the pair loop
-// (solver.cpp) composes these functions, per feature set, into one loop at
+// (pair_loop.cpp) composes these functions, per feature set, into one loop at
 // compile time. The views, the kernel and the viscosity are taken by value:
 // copies local to the loop, which the compiler keeps in registers (through a
 // reference, every store into the rate buffers could alias them).

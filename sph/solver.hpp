@@ -14,8 +14,13 @@
 //               tensile instability (artificial_stress_Gray2001.hpp)
 //   base        ghost particles, base friction and repulsion (ghost_base_Bui2008.hpp)
 //   cylinder    dynamic boundary particles (dynamic_boundary_Crespo2007.hpp)
+//   pair loop   the stage's rates: the pairs above, composed (pair_loop.cpp)
 //   step        predictor-corrector (integrator_predictor_corrector.cpp)
 //
+// The state those methods are handed (the particles, the rates, the boundary
+// particles, the tallies) has its own types (particle_state.hpp); the solver
+// owns it, builds the pair lists and hands both to the pair loop and the
+// integrator, which do not include this header.
 // Features that are off cost nothing in the pair loops: the pair loop and
 // the particle update are templates on the kernel, artificial viscosity,
 // wall, wall slip, artificial stress, plasticity and tension treatment, and
@@ -33,40 +38,12 @@
 #include "sph/dynamic_boundary_Crespo2007.hpp"
 #include "sph/ghost_base_Bui2008.hpp"
 #include "sph/integrator_predictor_corrector.hpp"
-#include "sph/material_interaction_Bui2008.hpp"
 #include "sph/neighbour_search.hpp"
+#include "sph/pair_loop.hpp"
+#include "sph/particle_state.hpp"
+#include "sph/solver_params.hpp"
 
 namespace sph {
-
-enum class KernelKind { cubic_spline, wendland_c2 };
-
-struct SolverParams {
-  KernelKind kernel = KernelKind::cubic_spline;
-  double dx = 0, h = 0;
-  double rho0 = 0, mass = 0;
-  double rho_min_fraction = 0.8;  // density floor (see PredictorCorrector::correct)
-  double K = 0, G = 0;
-  double alpha_phi = 0, k_c = 0, sin_psi = 0;
-  bool plastic = true, tension_treatment = true;
-  double av_alpha = 0.1, av_beta = 0.0;
-  double artificial_stress = 0.0;  // epsilon of Gray et al. 2001 (0: off, costs nothing)
-  double sound_speed = 0;  // c in the time step and the artificial viscosity
-  double cfl = 0.2;
-  double gravity = 9.81;
-  GhostBaseBui2008::Base base = GhostBaseBui2008::Base::no_slip;
-  double base_repulsion_D = 0.0;  // m^2/s^2 (0: off), see base_repulsion_strength()
-  double base_repulsion_r0 = 0.0; // m, see base_repulsion_range()
-  double base_friction = 0.0;     // Coulomb coefficient of the base on the first layer (0: off)
-  bool periodic_x = false, periodic_y = false;  // box [0, L) (tests)
-  double Lx = 0, Ly = 0;
-  bool wall = false;
-  DynamicBoundaryCrespo2007::Params wall_params;
-  bool wall_free_slip = true;
-  double wall_friction = 0.0;     // Coulomb coefficient of the cylinder (free slip only; 0: off)
-  double t_max_expected = 0;  // to reserve wall capacity
-  int threads = 1;
-  double skin_over_h = 0.1;
-};
 
 struct Energies {
   double kinetic = 0, potential = 0, elastic = 0;
@@ -95,17 +72,17 @@ class Solver {
 
   double time() const { return t_; }
   long steps() const { return step_; }
-  std::size_t size() const { return n_; }
+  std::size_t size() const { return state_.n; }
   const SolverParams& params() const { return p_; }
 
   // Current state (in the solver's internal order; id() maps to the
   // original particle index).
-  const std::vector<double>& position() const { return pos_; }
-  const std::vector<double>& velocity() const { return vel_; }
-  const std::vector<double>& density() const { return rho_; }
-  const std::vector<double>& stress() const { return sig_; }
-  const std::vector<double>& plastic_strain() const { return eps_p_; }
-  const std::vector<long>& id() const { return id_; }
+  const std::vector<double>& position() const { return state_.pos; }
+  const std::vector<double>& velocity() const { return state_.vel; }
+  const std::vector<double>& density() const { return state_.rho; }
+  const std::vector<double>& stress() const { return state_.sig; }
+  const std::vector<double>& plastic_strain() const { return state_.eps_p; }
+  const std::vector<long>& id() const { return state_.id; }
   // Fills out (n x comps) in original particle order.
   void gather(const std::vector<double>& field, int comps, std::vector<double>& out) const;
 
@@ -113,24 +90,26 @@ class Solver {
   double max_speed() const;
   // Cumulative tallies.
   // dissipated_plastic = flow + return mapping + base and wall friction
-  double dissipated_plastic() const { return e_flow_ + e_return_ + e_base_friction_ + e_wall_friction_; }
-  double dissipated_wall_friction() const { return e_wall_friction_; }
-  double dissipated_flow() const { return e_flow_; }
-  double dissipated_return_mapping() const { return e_return_; }
-  double dissipated_base_friction() const { return e_base_friction_; }
-  double dissipated_viscosity() const { return e_av_; }
+  double dissipated_plastic() const {
+    return tallies_.flow + tallies_.return_map + tallies_.base_friction + tallies_.wall_friction;
+  }
+  double dissipated_wall_friction() const { return tallies_.wall_friction; }
+  double dissipated_flow() const { return tallies_.flow; }
+  double dissipated_return_mapping() const { return tallies_.return_map; }
+  double dissipated_base_friction() const { return tallies_.base_friction; }
+  double dissipated_viscosity() const { return tallies_.viscosity; }
   // Work of the artificial stress on the material (0 when it is off): a
   // numerical force, outside the continuum model, tallied so that the
   // budget closes.
-  double artificial_stress_work() const { return e_as_; }
+  double artificial_stress_work() const { return tallies_.artificial_stress; }
   // Work of the boundaries on the material: wall particles plus the base
   // (mirror particles and base repulsion).
-  double wall_work() const { return e_wall_ + e_base_work_; }
-  double base_work() const { return e_base_work_; }
+  double wall_work() const { return tallies_.wall + tallies_.base_work; }
+  double base_work() const { return tallies_.base_work; }
   double wall_radius() const;
   // Vertical force (N) of the mirror particles on the material at the last
   // stage: the base reaction when the only mirrors are the base ghosts.
-  double base_force() const { return mirror_force_z_; }
+  double base_force() const { return rates_.sum.mirror_fz; }
   // How far the cylinder's surface r(t) is beyond the material's edge,
   // max (r_i + dx/2) over the particles (the end-of-run rule,
   // common/end_of_run.hpp). +inf without wall.
@@ -143,7 +122,7 @@ class Solver {
   long interacting_pairs() const;
   long neighbour_builds() const { return builds_; }
   // Positions put back above the base or inside the wall (safety net).
-  long corrections() const { return corrections_; }
+  long corrections() const { return tallies_.corrections; }
   double support() const { return support_; }
   // Forces a neighbour rebuild before the next step (after a checkpoint, so
   // that a resumed run follows exactly the same path).
@@ -153,8 +132,6 @@ class Solver {
   void save(std::ostream& os) const;
   void load(std::istream& is);
 
-  struct Impl;
-
  private:
   void rebuild();
   void sort_material_by_cell();  // parts of rebuild()
@@ -163,7 +140,11 @@ class Solver {
   void balance_thread_ranges();       // sets pl_.range
   void build_pair_lists(double cut2);  // for the thread ranges in pl_.range
   void refresh_extras(double t, bool half);
+  void size_buffers();    // parts of set_particles()
+  void reserve_extras();
   bool check_state();
+  PairContext pair_context() const { return {av_, as_, p_.h, p_.mass, threads_}; }
+  UpdateContext update_context() { return {p_, dp_, wall_, t_, cutoff_ - support_, threads_}; }
 
   SolverParams p_;
   DruckerPragerBui2008 dp_;
@@ -174,31 +155,13 @@ class Solver {
   double support_ = 0, cutoff_ = 0;
   int threads_ = 1;
 
-  std::size_t n_ = 0;
   double t_ = 0;
   long step_ = 0;
-  // material state (n), half-step state
-  std::vector<double> pos_, vel_, rho_, sig_, eps_p_;
-  std::vector<long> id_;
-  std::vector<double> pos_h_, vel_h_, rho_h_, sig_h_;
-  std::vector<double> ref_pos_;  // positions at the last neighbour build
-  double ref_wall_radius_ = 0;
+  ParticleState state_;
+  double ref_wall_radius_ = 0;  // wall radius at the last neighbour build
   bool need_rebuild_ = true;
-  // rates (reduced) and per-thread accumulators
-  std::vector<double> acc_, drho_, L_, lambda_dot_;
-  std::vector<std::vector<double>> tacc_, tdrho_, tL_, twdrho_;
-  std::vector<double> wdrho_;
-  // sigma/rho^2 and 1/rho of the stage; the mirrors' vertical force and
-  // the cylinder's inward force on each particle, per unit mass
-  std::vector<double> sr2_, inv_rho_, mirror_az_, wall_an_;
-  std::vector<double> asR_, easR_;  // artificial stress R of the material and of the mirrors (when on)
-  std::vector<uint8_t> astens_, eastens_;  // whether that R is non-zero
-  // extras: mirror [0, nm), wall [nm, nm + nw)
-  std::vector<int> msrc_;
-  std::vector<uint8_t> mxf_;
-  std::vector<double> epos_, evel_, erho_, esig_, esr2_, einv_rho_, enorm_;
-  std::vector<double> wq_;  // -p/rho^2 of the wall particles
-  std::size_t nm_ = 0, nw_ = 0;
+  StageRates rates_;
+  ExtraParticles extras_;
   // neighbour search
   CellGrid grid_;
   std::vector<long> cstart_, ecstart_, cell_work_;  // cell_work_: pair work estimate per cell (thread balance)
@@ -206,23 +169,12 @@ class Solver {
   std::vector<double> scratch_;
   std::vector<long> scratch_id_;
   PairLists pl_;
-  // tallies
-  double e_flow_ = 0, e_return_ = 0, e_base_friction_ = 0, e_base_work_ = 0, e_av_ = 0, e_wall_ = 0, e_as_ = 0;
-  double e_wall_friction_ = 0;
-  double stage_av_power_ = 0, stage_wall_power_ = 0, stage_mirror_power_ = 0, mirror_force_z_ = 0;
-  double stage_as_power_ = 0;
-  std::vector<StagePowers> tpower_;  // per thread
+  Tallies tallies_;
   Diverged div_;
-  long pairs_processed_ = 0, builds_ = 0, corrections_ = 0;
+  long pairs_processed_ = 0, builds_ = 0;
 
-  using RatesFn = void (*)(Solver&, bool);
   RatesFn rates_fn_ = nullptr;
   UpdateFn update_fn_ = nullptr;
-  template <class Kern, bool AV, bool AS, bool Wall, bool FreeSlip>
-  friend struct RatesKernel;
-  template <bool Plastic, bool Tension>
-  friend struct PredictorCorrector;
-  friend struct Dispatch;
 };
 
 }  // namespace sph

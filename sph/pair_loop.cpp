@@ -1,0 +1,203 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+#include "sph/pair_loop.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+
+#include "sph/dynamic_boundary_Crespo2007.hpp"
+#include "sph/ghost_base_Bui2008.hpp"
+#include "sph/kernel_cubic_spline.hpp"
+#include "sph/kernel_wendland_c2.hpp"
+#include "sph/material_interaction_Bui2008.hpp"
+
+namespace sph {
+
+namespace {
+
+inline void thread_range(long n, int T, int t, long& b, long& e) {
+  b = n * t / T;
+  e = n * (t + 1) / T;
+}
+
+}  // namespace
+
+// One stage's rates: for every material particle the material pairs
+// (material_interaction_Bui2008.hpp), the mirror pairs of the base
+// (ghost_base_Bui2008.hpp) and the wall pairs of the cylinder
+// (dynamic_boundary_Crespo2007.hpp), composed at compile time for the
+// features that are on. Each thread sums into its own buffers over the pair
+// lists of its particle range; the buffers are then reduced in thread order
+// (deterministic for a given thread count).
+template <class Kern, bool AV, bool AS, bool Wall, bool FreeSlip>
+struct RatesKernel {
+  // The arrays of the stage, as the pair functions read them.
+  static StageView view(const PairContext& c, const ParticleState& s, const ExtraParticles& x, const StageRates& r,
+                        bool half) {
+    StageView v;
+    v.P = s.x(half).data();
+    v.V = s.v(half).data();
+    v.R = s.density(half).data();
+    v.sr2 = r.sr2.data();
+    v.inv_rho = r.inv_rho.data();
+    v.ep = x.pos.data();
+    v.ev = x.vel.data();
+    v.erho = x.rho.data();
+    v.einv = x.inv_rho.data();
+    v.esr2 = x.sr2.data();
+    v.wq = x.wq.data();
+    v.wn = x.norm.data();
+    if constexpr (AS) {
+      v.asR = r.asR.data();
+      v.easR = x.asR.data();
+      v.astens = r.astens.data();
+      v.eastens = x.astens.data();
+    }
+    v.nm = static_cast<long>(x.nm);
+    v.m = c.mass;
+    return v;
+  }
+
+  // The stage's per-particle terms of the thread's even share [b, e): 1/rho,
+  // sigma/rho^2, the artificial stress R; and the thread's zeroed buffers.
+  static void prepare(const PairContext& c, const ParticleState& s, std::size_t nw, bool half, int t, long b, long e,
+                      StageRates& r) {
+    const double* R = s.density(half).data();
+    const double* S = s.stress(half).data();
+    for (long i = b; i < e; ++i) {
+      const double ir = 1.0 / R[i];
+      r.inv_rho[i] = ir;
+      const double ir2 = ir * ir;
+      for (int k = 0; k < 6; ++k) r.sr2[6 * i + k] = S[6 * i + k] * ir2;
+      if constexpr (AS) r.astens[i] = c.as.tensor(S + 6 * i, R[i], &r.asR[6 * i]);
+    }
+    const long n = static_cast<long>(s.n);
+    std::fill(r.acc[t].begin(), r.acc[t].begin() + 3 * n, 0.0);
+    std::fill(r.drho[t].begin(), r.drho[t].begin() + n, 0.0);
+    std::fill(r.L[t].begin(), r.L[t].begin() + 9 * n, 0.0);
+    if constexpr (Wall) std::fill(r.wdrho[t].begin(), r.wdrho[t].begin() + nw, 0.0);
+  }
+
+  // The pairs of thread t's own pair lists: the particle range the lists were
+  // built for (balanced by pair work), not the even split. The tallies go
+  // to r.power[t] (pw, a local that is not returned, stays in registers).
+  static void pairs(const PairContext& c, const PairLists& pl, const StageView v, const Kern kern, int t,
+                    StageRates& r) {
+    const ArtificialViscosityMonaghan1992 av = c.av;
+    const ArtificialStressGray2001& as = c.as;
+    double* acc = r.acc[t].data();
+    double* drho = r.drho[t].data();
+    double* L = r.L[t].data();
+    double* wdrho = Wall ? r.wdrho[t].data() : nullptr;
+    const int* list = pl.lists[t].data();
+    StagePowers pw;
+    for (long i = pl.range[t]; i < pl.range[t + 1]; ++i) {
+      const ParticleI pi(v, i);
+      RatesI ri;
+      const int* nb = list + pl.begin[i];
+      const int cm = pl.n_mat[i], cg = pl.n_mirror[i];
+      material_pairs<Kern, AV, AS>(kern, av, as, v, i, pi, nb, cm, ri, acc, drho, L, pw);
+      r.mirror_az[i] = mirror_pairs<Kern, AV, AS>(kern, av, as, v, i, pi, nb + cm, cg, ri, pw);
+      if constexpr (Wall) {
+        const int cw = pl.n_wall[i];
+        double wax = 0.0, way = 0.0;
+        wall_pairs<Kern, AV, FreeSlip>(kern, av, v, pi, nb + cm + cg, cw, ri, wdrho, pw, wax, way);
+        r.wall_an[i] = wall_normal_force(cw, pi.x[0], pi.x[1], wax, way);
+      }
+      for (int d = 0; d < 3; ++d) acc[3 * i + d] += ri.a[d];
+      drho[i] += ri.dr;
+      for (int c = 0; c < 9; ++c) L[9 * i + c] += ri.l[c];
+    }
+    pw.mirror_fz *= v.m;
+    r.power[t] = pw;
+  }
+
+  // Adds the other threads' buffers into thread 0's, rows [b, e) (and the
+  // thread's even share of the wall particles), in thread order.
+  static void reduce(int T, std::size_t nw, int t, long b, long e, StageRates& r) {
+    double* acc0 = r.acc[0].data();
+    double* drho0 = r.drho[0].data();
+    double* L0 = r.L[0].data();
+    for (long i = b; i < e; ++i) {
+      for (int u = 1; u < T; ++u) {
+        const double* a = r.acc[u].data();
+        const double* d = r.drho[u].data();
+        const double* l = r.L[u].data();
+        acc0[3 * i] += a[3 * i];
+        acc0[3 * i + 1] += a[3 * i + 1];
+        acc0[3 * i + 2] += a[3 * i + 2];
+        drho0[i] += d[i];
+        for (int c = 0; c < 9; ++c) L0[9 * i + c] += l[9 * i + c];
+      }
+    }
+    if constexpr (Wall) {
+      long wb, we;
+      thread_range(static_cast<long>(nw), T, t, wb, we);
+      double* w0 = r.wdrho[0].data();
+      for (long w = wb; w < we; ++w)
+        for (int u = 1; u < T; ++u) w0[w] += r.wdrho[u][w];
+    }
+  }
+
+  static void run(const PairContext& c, const ParticleState& s, const ExtraParticles& x, const PairLists& pl,
+                  bool half, StageRates& r) {
+    const Kern kern(c.h);
+    StageView v = view(c, s, x, r, half);
+    v.supp2 = kern.support2;
+    const int T = c.threads;
+#pragma omp parallel num_threads(T)
+    {
+      const int t = omp_get_thread_num();
+      long b, e;
+      thread_range(static_cast<long>(s.n), T, t, b, e);
+      prepare(c, s, x.nw, half, t, b, e, r);
+#pragma omp barrier
+      pairs(c, pl, v, kern, t, r);
+#pragma omp barrier
+      if (T > 1) reduce(T, x.nw, t, b, e, r);
+    }
+    StagePowers sum;
+    for (int u = 0; u < T; ++u) {
+      const StagePowers& p = r.power[u];
+      sum.av += p.av;
+      sum.wall += p.wall;
+      sum.mirror_fz += p.mirror_fz;
+      sum.mirror += p.mirror;
+      sum.as += p.as;
+    }
+    r.sum = sum;
+  }
+};
+
+// The instance of RatesKernel for the features of p: one branch per
+// feature, taken once when the solver is set up.
+struct Dispatch {
+  template <class Kern, bool AV, bool AS, bool Wall>
+  static RatesFn slip(const SolverParams& p) {
+    if (p.wall_free_slip) return &RatesKernel<Kern, AV, AS, Wall, true>::run;
+    return &RatesKernel<Kern, AV, AS, Wall, false>::run;
+  }
+  template <class Kern, bool AV, bool AS>
+  static RatesFn wall(const SolverParams& p) {
+    if (p.wall) return slip<Kern, AV, AS, true>(p);
+    return &RatesKernel<Kern, AV, AS, false, false>::run;
+  }
+  template <class Kern, bool AV>
+  static RatesFn as(const SolverParams& p) {
+    if (p.artificial_stress > 0) return wall<Kern, AV, true>(p);
+    return wall<Kern, AV, false>(p);
+  }
+  template <class Kern>
+  static RatesFn av(const SolverParams& p) {
+    if (p.av_alpha > 0 || p.av_beta > 0) return as<Kern, true>(p);
+    return as<Kern, false>(p);
+  }
+  static RatesFn rates(const SolverParams& p) {
+    if (p.kernel == KernelKind::wendland_c2) return av<KernelWendlandC2>(p);
+    return av<KernelCubicSpline>(p);
+  }
+};
+
+RatesFn pair_loop(const SolverParams& p) { return Dispatch::rates(p); }
+
+}  // namespace sph
