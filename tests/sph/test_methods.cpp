@@ -1,0 +1,168 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// The pair loop (sph/pair_loop.cpp) and the integrator
+// (sph/integrator_predictor_corrector.cpp) on states made by hand, without a
+// Solver: each is handed a ParticleState, the rates and the tallies
+// (sph/particle_state.hpp) and is checked against the equations it owns.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "sph/integrator_predictor_corrector.hpp"
+#include "sph/kernel_cubic_spline.hpp"
+#include "sph/pair_loop.hpp"
+
+namespace {
+
+// A material of rho0 = 2000 kg/m^3 at dx = 1 mm, elastic, no boundaries.
+sph::SolverParams params() {
+  sph::SolverParams p;
+  p.dx = 1e-3;
+  p.h = 1.2e-3;
+  p.rho0 = 2000;
+  p.mass = p.rho0 * p.dx * p.dx * p.dx;
+  p.K = 5e5;
+  p.G = 2.3e5;
+  p.plastic = false;
+  p.sound_speed = 30;
+  p.gravity = 9.81;
+  p.wall = false;
+  p.threads = 1;
+  return p;
+}
+
+// n particles at pos, at rest, stress sig (n x 6), density rho0.
+sph::ParticleState state(const std::vector<double>& pos, const std::vector<double>& sig, double rho0) {
+  sph::ParticleState s;
+  s.n = pos.size() / 3;
+  s.pos = pos;
+  s.vel.assign(3 * s.n, 0.0);
+  s.rho.assign(s.n, rho0);
+  s.sig = sig;
+  s.eps_p.assign(s.n, 0.0);
+  s.id.resize(s.n);
+  for (std::size_t i = 0; i < s.n; ++i) s.id[i] = static_cast<long>(i);
+  s.pos_h.resize(3 * s.n);
+  s.vel_h.resize(3 * s.n);
+  s.rho_h.resize(s.n);
+  s.sig_h.resize(6 * s.n);
+  s.ref_pos = pos;
+  return s;
+}
+
+// Zeroed rates of n particles for T threads.
+sph::StageRates rates(std::size_t n, int T) {
+  sph::StageRates r;
+  r.acc.assign(T, std::vector<double>(3 * n, 0.0));
+  r.drho.assign(T, std::vector<double>(n, 0.0));
+  r.L.assign(T, std::vector<double>(9 * n, 0.0));
+  r.wdrho.assign(T, {});
+  r.sr2.resize(6 * n);
+  r.inv_rho.resize(n);
+  r.mirror_az.assign(n, 0.0);
+  r.wall_an.assign(n, 0.0);
+  r.power.assign(T, sph::StagePowers());
+  return r;
+}
+
+}  // namespace
+
+// Two particles under isotropic pressure P, a distance dx apart on x, at
+// rest: dv_0/dt = m (-2P/rho^2) grad_0 W_01 (seed Eq. 2, no viscosity at
+// rest), equal and opposite on particle 1; no density rate at rest.
+TEST(PairLoop, PressurePairIsEqualAndOpposite) {
+  const sph::SolverParams p = params();
+  const double P = 1000.0;
+  const sph::ParticleState s = state({0, 0, 0, p.dx, 0, 0}, {-P, -P, -P, 0, 0, 0, -P, -P, -P, 0, 0, 0}, p.rho0);
+  sph::ExtraParticles none;
+  sph::PairLists pl;
+  pl.lists = {{1}};  // the half list of particle 0: particle 1
+  pl.begin = {0, 1};
+  pl.n_mat = {1, 0};
+  pl.n_mirror = {0, 0};
+  pl.n_wall = {0, 0};
+  pl.range = {0, 2};
+  sph::StageRates r = rates(2, 1);
+  const sph::ArtificialViscosityMonaghan1992 av(p.av_alpha, p.av_beta, p.sound_speed, p.h);
+  const sph::ArtificialStressGray2001 as;
+  sph::pair_loop(p)({av, as, p.h, p.mass, 1}, s, none, pl, false, r);
+
+  const sph::KernelCubicSpline k(p.h);
+  const double grad0 = k.F(p.dx) * (0.0 - p.dx);  // grad_0 W_01, x component
+  const double expected = p.mass * (-2.0 * P / (p.rho0 * p.rho0)) * grad0;
+  EXPECT_LT(expected, 0.0);  // compressed: pushed apart
+  EXPECT_NEAR(r.acc[0][0], expected, 1e-12 * std::fabs(expected));
+  EXPECT_EQ(r.acc[0][3], -r.acc[0][0]);
+  for (int d : {1, 2, 4, 5}) EXPECT_EQ(r.acc[0][d], 0.0);
+  EXPECT_EQ(r.drho[0][0], 0.0);
+  EXPECT_EQ(r.drho[0][1], 0.0);
+  EXPECT_EQ(r.sum.av, 0.0);
+}
+
+// One stress-free particle in free fall with a given density rate: the
+// midpoint step is exact for a constant acceleration,
+//   v_1 = v_0 - g dt,  x_1 = x_0 + dt (v_0 - g dt/2),  rho_1 = rho_0 + dt drho;
+// the stress stays zero without a velocity gradient.
+TEST(Integrator, FreeFallIsExactAndTallied) {
+  const sph::SolverParams p = params();
+  const sph::DruckerPragerBui2008 dp{};
+  sph::DynamicBoundaryCrespo2007 no_wall;
+  sph::ParticleState s = state({0, 0, 0.5}, std::vector<double>(6, 0.0), p.rho0);
+  s.vel = {0.1, 0, 0};
+  sph::StageRates r = rates(1, 1);
+  r.drho[0][0] = 50.0;
+  sph::Tallies tl;
+  const double dt = 1e-4, skin = 0.1 * p.h;
+  const sph::UpdateFn update = sph::predictor_corrector(p);
+  const sph::UpdateContext c{p, dp, no_wall, 0.0, skin, 1};
+  const sph::UpdateFlags fp = update(c, s, r, tl, dt, true);
+  EXPECT_FALSE(fp.rebuild || fp.diverged);
+  EXPECT_DOUBLE_EQ(s.vel_h[2], -0.5 * p.gravity * dt);
+  EXPECT_DOUBLE_EQ(s.rho_h[0], p.rho0 + 0.5 * dt * 50.0);
+  const sph::UpdateFlags f = update(c, s, r, tl, dt, false);
+  EXPECT_FALSE(f.rebuild || f.diverged);
+  EXPECT_DOUBLE_EQ(s.vel[2], -p.gravity * dt);
+  EXPECT_DOUBLE_EQ(s.pos[2], 0.5 - 0.5 * p.gravity * dt * dt);
+  EXPECT_DOUBLE_EQ(s.pos[0], 0.1 * dt);
+  EXPECT_DOUBLE_EQ(s.rho[0], p.rho0 + dt * 50.0);
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(s.sig[k], 0.0);
+  EXPECT_EQ(tl.corrections, 0);
+  EXPECT_EQ(tl.flow + tl.return_map + tl.base_friction + tl.base_work, 0.0);
+}
+
+// The corrector reports what the solver acts on: a displacement beyond half
+// the skin since the neighbour build (rebuild), a speed above the sound
+// speed (diverged); a particle below the base is put back and counted.
+TEST(Integrator, ReportsRebuildDivergenceAndCorrections) {
+  const sph::SolverParams p = params();
+  const sph::DruckerPragerBui2008 dp{};
+  sph::DynamicBoundaryCrespo2007 no_wall;
+  const double dt = 1e-3, skin = 0.1 * p.h;
+  const sph::UpdateFn update = sph::predictor_corrector(p);
+  const sph::UpdateContext c{p, dp, no_wall, 0.0, skin, 1};
+  {
+    sph::ParticleState s = state({0, 0, 0.5}, std::vector<double>(6, 0.0), p.rho0);
+    s.vel_h = {skin / dt, 0, 0};  // moves one skin in the corrector
+    sph::StageRates r = rates(1, 1);
+    sph::Tallies tl;
+    const sph::UpdateFlags f = update(c, s, r, tl, dt, false);
+    EXPECT_TRUE(f.rebuild);
+    EXPECT_FALSE(f.diverged);
+  }
+  {
+    sph::ParticleState s = state({0, 0, 0.5}, std::vector<double>(6, 0.0), p.rho0);
+    s.vel = {2.0 * p.sound_speed, 0, 0};
+    sph::StageRates r = rates(1, 1);
+    sph::Tallies tl;
+    EXPECT_TRUE(update(c, s, r, tl, dt, false).diverged);
+  }
+  {
+    sph::ParticleState s = state({0, 0, 1e-6}, std::vector<double>(6, 0.0), p.rho0);
+    s.vel_h = {0, 0, -0.01};  // through the base in one step
+    sph::StageRates r = rates(1, 1);
+    sph::Tallies tl;
+    update(c, s, r, tl, dt, false);
+    EXPECT_GE(s.pos[2], 0.0);
+    EXPECT_EQ(tl.corrections, 1);
+  }
+}
