@@ -53,23 +53,21 @@ std::string gigabytes(double bytes) { return approx(bytes / 1e9) + " GB"; }
 void check_resource_limits(const Case& c, const ErrAt& err_at) {
   const double r_i = c.geometry.r_i, h_i = c.geometry.h_i;
   const std::string column = "(r_i = " + format_number(r_i) + " m, h_i = " + format_number(h_i) + " m)";
-  // grains and SPH particles per column radius and height
-  const double d_p = c.dem.d_p, dx = c.sph.dx;
+  // grains and SPH particles per column radius and height: at least
+  // min_per_length of `unit` (d_p or dx) across the smaller of the two
   const double lim = 1.0 - 1e-12;  // a ratio of exactly 2 in decimal is allowed
-  if (std::min(r_i, h_i) / d_p < kMinGrainsPerLength * lim) {
+  auto too_few = [&](const char* key, double unit, double min_per_length, const char* what, const char* needs) {
+    if (!(std::min(r_i, h_i) / unit < min_per_length * lim)) return;
     const bool radius = r_i <= h_i;
-    throw err_at("dem.d_p", "dem.d_p = " + format_number(d_p) + ": the column " + (radius ? "radius r_i = " : "height h_i = ") +
-                                format_number(radius ? r_i : h_i) + " m is " + approx((radius ? r_i : h_i) / d_p) +
-                                " grain diameters, fewer than the 2 a granular column needs; allowed (0, min(r_i, h_i) / 2 = " +
-                                format_number(std::min(r_i, h_i) / kMinGrainsPerLength) + "] (m)");
-  }
-  if (std::min(r_i, h_i) / dx < kMinSphPerLength * lim) {
-    const bool radius = r_i <= h_i;
-    throw err_at("sph.dx", "sph.dx = " + format_number(dx) + ": the column " + (radius ? "radius r_i = " : "height h_i = ") +
-                               format_number(radius ? r_i : h_i) + " m is " + approx((radius ? r_i : h_i) / dx) +
-                               " particle spacings, fewer than the 2 an SPH column needs; allowed (0, min(r_i, h_i) / 2 = " +
-                               format_number(std::min(r_i, h_i) / kMinSphPerLength) + "] (m)");
-  }
+    throw err_at(key, std::string(key) + " = " + format_number(unit) + ": the column " +
+                          (radius ? "radius r_i = " : "height h_i = ") + format_number(radius ? r_i : h_i) + " m is " +
+                          approx((radius ? r_i : h_i) / unit) + " " + what + ", fewer than the 2 " + needs +
+                          "; allowed (0, min(r_i, h_i) / 2 = " + format_number(std::min(r_i, h_i) / min_per_length) +
+                          "] (m)");
+  };
+  too_few("dem.d_p", c.dem.d_p, kMinGrainsPerLength, "grain diameters", "a granular column needs");
+  too_few("sph.dx", c.sph.dx, kMinSphPerLength, "particle spacings", "an SPH column needs");
+  const double d_p = c.dem.d_p, dx = c.sph.dx;
   // memory, from the particle counts estimated without building anything
   const double avail = available_memory_bytes();
   // beyond any machine (and beyond the counters): refused even where the
