@@ -152,3 +152,21 @@ def compare_all(stock, driver, examples_dir, examples, cap, thermo_every, min_li
               f"{labels[1]} {tb:.1f} s); last: {a[-1].strip()}")
     shutil.rmtree(work, ignore_errors=True)
     print("OK")
+
+
+def run_comparison(stock_name, package, examples_dir, examples, missing_hint, cap, thermo_every, min_lines, driver,
+                  compressed=False):
+    """The whole test: skipped (with the reason) without the stock
+    executable `stock_name` (Debian package `package`) or without the
+    examples (missing_hint says where they come from), else compare_all.
+    compressed: an example may be installed gzipped (input + ".gz")."""
+    stock = shutil.which(stock_name)
+    if stock is None:
+        skip(f"no stock `{stock_name}` executable on PATH (Debian package {package})")
+    suffixes = ("", ".gz") if compressed else ("",)
+    missing = [f"{d}/{i}" for d, i in examples
+               if not any(os.path.exists(os.path.join(examples_dir, d, i + z)) for z in suffixes)]
+    if missing:
+        skip(f"examples not found in {examples_dir} ({', '.join(missing)}): {missing_hint}")
+    compare_all(stock, driver, examples_dir, examples, cap, thermo_every, min_lines,
+                (stock_name, os.path.basename(driver)), f"stock_{stock_name}_")

@@ -15,7 +15,6 @@ tutorial still inserts, grows or settles its grains and writes its dumps
 tutorials (package liggghts-doc, installed by scripts/setup.sh) or the
 stock `liggghts` are absent."""
 import os
-import shutil
 
 import stock_examples as S
 
@@ -26,15 +25,8 @@ DRIVER = S.driver_path("LIGGGHTS_COLLAPSE", "liggghts-collapse")
 
 
 def main():
-    stock = shutil.which("liggghts")
-    if stock is None:
-        S.skip("no stock `liggghts` executable on PATH (Debian package liggghts)")
-    missing = [f"{d}/{i}" for d, i in EXAMPLES
-               if not any(os.path.exists(os.path.join(TUTORIALS, d, i + z)) for z in ("", ".gz"))]
-    if missing:
-        S.skip(f"LIGGGHTS tutorials not found in {TUTORIALS} ({', '.join(missing)}): "
-               "Debian package liggghts-doc (scripts/setup.sh installs it)")
-    S.compare_all(stock, DRIVER, TUTORIALS, EXAMPLES, CAP, THERMO_EVERY, MIN_LINES, ("liggghts", "liggghts-collapse"), "stock_tutorials_")
+    S.run_comparison("liggghts", "liggghts", TUTORIALS, EXAMPLES, "the Debian package liggghts-doc "
+                    "(scripts/setup.sh installs it)", CAP, THERMO_EVERY, MIN_LINES, DRIVER, compressed=True)
 
 
 if __name__ == "__main__":

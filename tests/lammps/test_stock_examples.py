@@ -18,7 +18,6 @@ grains and, for in.pour and the drum, enters its second stage (the chute
 tilt, the turned and rotating drum). Skipped (status 77) only when the
 examples (the LAMMPS source package) or the stock `lmp` are absent."""
 import os
-import shutil
 
 import stock_examples as S
 
@@ -30,14 +29,8 @@ DRIVER = S.driver_path("LAMMPS_COLLAPSE", "lammps-collapse")
 
 
 def main():
-    stock = shutil.which("lmp")
-    if stock is None:
-        S.skip("no stock `lmp` executable on PATH (Debian package lammps)")
-    missing = [f"{d}/{i}" for d, i in EXAMPLES if not os.path.exists(os.path.join(EXAMPLES_DIR, d, i))]
-    if missing:
-        S.skip(f"LAMMPS examples not found in {EXAMPLES_DIR} ({', '.join(missing)}): the Debian source "
-               "package of lammps, which scripts/setup.sh unpacks into third_party/lammps-src")
-    S.compare_all(stock, DRIVER, EXAMPLES_DIR, EXAMPLES, CAP, THERMO_EVERY, MIN_LINES, ("lmp", "lammps-collapse"), "stock_examples_")
+    S.run_comparison("lmp", "lammps", EXAMPLES_DIR, EXAMPLES, "the Debian source package of lammps, which "
+                    "scripts/setup.sh unpacks into third_party/lammps-src", CAP, THERMO_EVERY, MIN_LINES, DRIVER)
 
 
 if __name__ == "__main__":
