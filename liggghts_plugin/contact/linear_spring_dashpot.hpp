@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cmath>
+#include <string>
 
 #include "common/formulas.hpp"
 #include "contact/cap_test.hpp"
@@ -144,6 +145,19 @@ struct TangentialHistory {
     }
   }
 };
+
+// The ranges of the law's options, checked alike by the pair's and the
+// walls' argument parsers (contact/pair_options.hpp,
+// wall_expanding_cylinder.hpp); fail(message) reports one.
+template <class Fail>
+void check_law_options(double e, double mu, double tdamp, double mu_r, double eta_r, Fail&& fail) {
+  if (!(e > 0 && e <= 1)) fail("e must be given, 0 < e <= 1");
+  if (mu < 0) fail("mu must be given, >= 0");
+  if (tdamp < 0) fail("tdamp must be >= 0");
+  if (!(mu_r >= 0 && mu_r <= 1)) fail("rolling_friction " + std::to_string(mu_r) + ": allowed 0 <= mu_r <= 1");
+  if (!(eta_r >= 0 && eta_r <= 1)) fail("rolling_damping " + std::to_string(eta_r) + ": allowed 0 <= eta_r <= 1");
+  if (eta_r > 0 && mu_r == 0) fail("rolling_damping needs rolling_friction > 0");
+}
 
 // Input of one contact (sphere-sphere or sphere-wall).
 struct ContactKinematics {

@@ -22,6 +22,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "contact/linear_spring_dashpot.hpp"
+
 namespace collapse {
 namespace contact {
 
@@ -93,14 +95,7 @@ inline PairOptions parse_pair_options(const std::string& style, PairDialect dial
   }
   if (o.kn <= 0) fail("kn must be given and > 0");
   if (o.kt <= 0) fail("kt must be given and > 0");
-  if (!(o.e > 0 && o.e <= 1)) fail("e must be given, 0 < e <= 1");
-  if (o.mu < 0) fail("mu must be given, >= 0");
-  if (o.tdamp < 0) fail("tdamp must be >= 0");
-  if (!(o.rolling_friction >= 0 && o.rolling_friction <= 1))
-    fail("rolling_friction " + std::to_string(o.rolling_friction) + ": allowed 0 <= mu_r <= 1");
-  if (!(o.rolling_damping >= 0 && o.rolling_damping <= 1))
-    fail("rolling_damping " + std::to_string(o.rolling_damping) + ": allowed 0 <= eta_r <= 1");
-  if (o.rolling_damping > 0 && o.rolling_friction == 0) fail("rolling_damping needs rolling_friction > 0");
+  check_law_options(o.e, o.mu, o.tdamp, o.rolling_friction, o.rolling_damping, fail);
   return o;
 }
 

@@ -103,13 +103,7 @@ inline WallOptions parse_wall_options(const std::string& style, bool base_only, 
   if (o.cylinder && !have_radius) fail("radius is required");
   if (o.cylinder && o.radius_variable.empty() && o.r0 <= 0) fail("radius must be > 0");
   if (o.kn <= 0 || o.kt <= 0) fail("kn and kt must be given and > 0");
-  if (!(o.e > 0 && o.e <= 1)) fail("e must be given, 0 < e <= 1");
-  if (o.mu < 0) fail("mu must be given, >= 0");
-  if (o.tdamp < 0) fail("tdamp must be >= 0");
-  if (!(o.rolling_friction >= 0 && o.rolling_friction <= 1))
-    fail("rolling_friction " + std::to_string(o.rolling_friction) + ": allowed 0 <= mu_r <= 1");
-  if (!(o.rolling_damping >= 0 && o.rolling_damping <= 1))
-    fail("rolling_damping " + std::to_string(o.rolling_damping) + ": allowed 0 <= eta_r <= 1");
+  check_law_options(o.e, o.mu, o.tdamp, o.rolling_friction, o.rolling_damping, fail);
   return o;
 }
 
