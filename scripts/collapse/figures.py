@@ -22,6 +22,7 @@ from matplotlib.collections import EllipseCollection  # noqa: E402
 
 from collapse import metrics as M  # noqa: E402
 from collapse import uncertainty as U  # noqa: E402
+from collapse.clock import hms  # noqa: E402
 from collapse.locks import atomic, write_atomic  # noqa: E402
 from collapse.output import RunFile  # noqa: E402
 
@@ -81,13 +82,6 @@ def _rel(dem, sph):
     if not _finite(dem, sph) or sph == 0:
         return math.nan
     return (dem - sph) / abs(sph)
-
-
-def _hms(sec):
-    if not _finite(sec):
-        return "n/a"
-    sec = int(round(sec))
-    return f"{sec // 3600}:{sec // 60 % 60:02d}:{sec % 60:02d}"
 
 
 def _write_csv(path, header, rows):
@@ -645,7 +639,7 @@ def summary_md(results_dir, set_name, cases, loaded, why, runs_info=None, unc=No
                          " | | | | | |")
                 continue
             L.append(f"| {LABEL[solver]} | {case} | {a} | {m['status']} | {_fmt(m['particles'], 8)} | "
-                     f"{_fmt(m['steps'], 10)} | {_hms(m['wall_clock_seconds'])} | {m['t_f_method']} | "
+                     f"{_fmt(m['steps'], 10)} | {hms(m['wall_clock_seconds'])} | {m['t_f_method']} | "
                      f"`{os.path.relpath(m['path'], results_dir)}` |")
     L += _metrics_section(results_dir, cases, loaded, unc)
     L += ["## The seed paper's findings", "",

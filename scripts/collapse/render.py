@@ -48,6 +48,7 @@ import time
 import numpy as np
 
 from collapse import metrics as M
+from collapse.clock import hms
 from collapse.figures import KIND, LABEL, OUTPUT_PATTERN, SOLVERS, final_frame_index, output_path
 from collapse.locks import atomic, write_atomic
 from collapse.output import RunFile
@@ -196,11 +197,6 @@ def fit_camera(points, pad, view, width, height):
 
 
 # ------------------------------------------------------------------ job
-def _hms(sec):
-    sec = int(max(0, round(sec)))
-    return f"{sec // 3600}:{sec // 60 % 60:02d}:{sec % 60:02d}"
-
-
 def _title(run, which, label):
     t = run.frames[which].time
     tn = f", t/t_f = {t / run.t_f:.2f}" if math.isfinite(run.t_f) and run.t_f > 0 else ""
@@ -431,7 +427,7 @@ def render(results_dir, solvers=SOLVERS, cases=None, view="oblique", width=800, 
         log(f"render: {results_dir}: {len(pictures)} case(s); pictures {len(pictures)} x "
             f"{n_pic // max(1, len(pictures))} panels = {n_pic} panel renders, movies "
             f"{len(movie_list)} ({' + '.join(str(m['frames']) for m in movie_list) or '0'} frames) = {n_mov}; "
-            f"{n_pic + n_mov} renders of {width} x {height} px (read in {_hms(time.time() - t0)})")
+            f"{n_pic + n_mov} renders of {width} x {height} px (read in {hms(time.time() - t0)})")
         job_path = os.path.join(work, "job.json")
         with open(job_path, "w") as f:
             json.dump(job, f)
@@ -450,7 +446,7 @@ def render(results_dir, solvers=SOLVERS, cases=None, view="oblique", width=800, 
         manifest["seconds"] = round(time.time() - t0, 1)
         _keep_other_cases(os.path.join(out_dir, "render.json"), manifest)
         write_atomic(os.path.join(out_dir, "render.json"), json.dumps(manifest, indent=1))
-        log(f"render: done in {_hms(time.time() - t0)} ({out_dir})")
+        log(f"render: done in {hms(time.time() - t0)} ({out_dir})")
         return manifest
     finally:
         if keep:

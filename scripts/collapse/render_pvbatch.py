@@ -25,6 +25,7 @@ one progress line "render: ..." at most every 5 s and at the end.
 """
 
 import json
+import os
 import sys
 import time
 
@@ -33,6 +34,11 @@ from paraview import simple as pv
 from vtkmodules.util import numpy_support
 from vtkmodules.vtkCommonCore import vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+
+# pvbatch's Python has the project's scripts/ not on its path: the one
+# dependency-free module it shares with the package
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from collapse.clock import hms  # noqa: E402
 
 BAR_PX = 125    # the colour bar's distance from the right edge, pixels
 COLORMAPS = {"displacement": "Viridis (matplotlib)", "plastic_strain": "Plasma (matplotlib)"}
@@ -58,11 +64,6 @@ def polydata(npz):
         a.SetName(name)
         pd.GetPointData().AddArray(a)
     return pd, n
-
-
-def _hms(sec):
-    sec = int(max(0, round(sec)))
-    return f"{sec // 3600}:{sec // 60 % 60:02d}:{sec % 60:02d}"
 
 
 def main(job_path):
@@ -167,7 +168,7 @@ def main(job_path):
         if now - last >= 5 or k + 1 == len(tasks):
             el = now - t0
             left = el / (k + 1) * (len(tasks) - k - 1)
-            print(f"render: [{k + 1}/{len(tasks)}] {n} particles, {_hms(el)} in, about {_hms(left)} left",
+            print(f"render: [{k + 1}/{len(tasks)}] {n} particles, {hms(el)} in, about {hms(left)} left",
                   flush=True)
             last = now
 
