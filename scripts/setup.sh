@@ -75,6 +75,36 @@ if ! lammps_source; then
   echo "setup: the LAMMPS source package could not be obtained: lammps-collapse will not be built"
 fi
 
+# A LAMMPS with the PLUGIN package (Debian's has none), for the test that
+# loads the project's styles with `plugin load` (tests/lammps/
+# test_plugin_load.py): built once from the same source package, with only
+# the packages the styles need, as a shared library (a static LAMMPS ignores
+# `plugin load`), into third_party/lammps-plugin-build (ignored by git) and
+# reused while its stamp (version and options) matches. Only with
+# --plugin-lammps (./test.sh); measured 2026-12-21 on the 2-core machine:
+# 224 s with the other core free. A failure only means that test is skipped.
+PLUGIN_LAMMPS_OPTIONS="-DCMAKE_BUILD_TYPE=Release -DPKG_GRANULAR=on -DPKG_PLUGIN=on -DBUILD_MPI=on
+  -DBUILD_OMP=off -DBUILD_SHARED_LIBS=on -DBUILD_TOOLS=off -DWITH_JPEG=off -DWITH_PNG=off -DWITH_FFMPEG=off
+  -DWITH_GZIP=off -DLAMMPS_MACHINE="
+plugin_lammps() {
+  src=third_party/lammps-src
+  dest=third_party/lammps-plugin-build
+  [ -f "$src/cmake/CMakeLists.txt" ] || return 1
+  stamp="$(dpkg-query -W -f='${source:Version}' liblammps-dev 2>/dev/null) $PLUGIN_LAMMPS_OPTIONS"
+  if [ -x "$dest/lmp" ] && [ "$(cat "$dest/collapse-stamp" 2>/dev/null)" = "$stamp" ]; then return 0; fi
+  echo "setup: building a LAMMPS with the PLUGIN package in $dest (once; about 4 min on 2 cores)"
+  t0=$(date +%s)
+  rm -rf "$dest"
+  # shellcheck disable=SC2086  (the options are words)
+  cmake -S "$src/cmake" -B "$dest" $PLUGIN_LAMMPS_OPTIONS > "$dest.log" 2>&1 &&
+    cmake --build "$dest" --target lmp -j"$(nproc)" >> "$dest.log" 2>&1 || return 1
+  printf '%s' "$stamp" > "$dest/collapse-stamp"
+  echo "setup: $dest/lmp built in $(( $(date +%s) - t0 )) s"
+}
+if [ "${1:-}" = "--plugin-lammps" ] && ! plugin_lammps; then
+  echo "setup: the LAMMPS with PLUGIN could not be built (third_party/lammps-plugin-build.log): lammps.plugin_load will be skipped"
+fi
+
 # OpenMPI refuses to start as root unless told (CI runs as root).
 if [ "$(id -u)" -eq 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1

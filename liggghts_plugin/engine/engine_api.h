@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 //
-// The few calls in which LIGGGHTS 3.8 and LAMMPS 29 Sep 2021 differ, for the
-// styles written once in engine/ and compiled against each engine (the
-// LAMMPS build defines COLLAPSE_ENGINE_LAMMPS). Everything else the fixes
+// The few calls in which LIGGGHTS 3.8 and LAMMPS (29 Sep 2021, and the
+// newer trees the plugin is built against) differ, for the styles written
+// once in engine/ and compiled against each engine (the LAMMPS build
+// defines COLLAPSE_ENGINE_LAMMPS). Everything else the fixes
 // use (Fix, Atom, Update, Modify, error->all, memory->grow, MPI) has the same
 // name and meaning in both.
 #pragma once
@@ -30,6 +31,13 @@ inline double numeric(LAMMPS_NS::LAMMPS* lmp, const char* file, int line, const 
 #else
   return lmp->force->numeric(file, line, const_cast<char*>(text));
 #endif
+}
+
+// Finite-size spheres: what the fixes read of each atom (radius, mass,
+// angular velocity, torque). Tested by the per-atom arrays rather than by
+// `atom->sphere_flag`, which LAMMPS removed after 2021.
+inline bool has_spheres(const LAMMPS_NS::Atom* atom) {
+  return atom->radius_flag && atom->rmass_flag && atom->omega_flag && atom->torque_flag;
 }
 
 // A fix's per-atom arrays: grown with the atoms', and carried by an atom

@@ -48,7 +48,7 @@ int FixRotationalResistance::setmask() {
 }
 
 void FixRotationalResistance::init() {
-  if (!atom->sphere_flag) error->all(FLERR, "fix rotational/resistance requires atom style sphere");
+  if (!collapse::engine::has_spheres(atom)) error->all(FLERR, "fix rotational/resistance requires atom style sphere");
 }
 
 // After each half kick (contact/rotational_resistance_pass.hpp says which

@@ -56,7 +56,7 @@ FixWallExpandingCylinder::~FixWallExpandingCylinder() {
 int FixWallExpandingCylinder::setmask() { return FixConst::POST_FORCE; }
 
 void FixWallExpandingCylinder::init() {
-  if (!atom->sphere_flag) error->all(FLERR, (std::string("fix ") + style + " requires atom style sphere").c_str());
+  if (!collapse::engine::has_spheres(atom)) error->all(FLERR, (std::string("fix ") + style + " requires atom style sphere").c_str());
   const std::string& var = walls_.opt.radius_variable;
   if (!var.empty()) {
     ivar_ = input->variable->find(const_cast<char*>(var.c_str()));

@@ -25,26 +25,12 @@ if(NOT _ver MATCHES "\"29 Sep 2021\"")
   return()
 endif()
 
-add_library(collapse_lammps_styles STATIC
-  pair_gran_lsd.cpp
-  ../engine/fix_rotational_resistance.cpp
-  ../engine/fix_wall_expanding_cylinder.cpp
-  ../engine/fix_energy_budget.cpp
-  register_styles.cpp)
+include(${CMAKE_CURRENT_SOURCE_DIR}/styles.cmake)
+add_library(collapse_lammps_styles STATIC ${COLLAPSE_LAMMPS_STYLE_SOURCES} register_styles.cpp)
 set_target_properties(collapse_lammps_styles PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# the fixes of ../engine/ are compiled for LAMMPS (../engine/engine_api.h)
-target_compile_definitions(collapse_lammps_styles PRIVATE COLLAPSE_ENGINE_LAMMPS)
-target_include_directories(collapse_lammps_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../engine)
-# The source tree's headers are byte-identical to Debian's, plus fmt/ and
-# GRANULAR/; not -Wall clean: system headers.
-target_include_directories(collapse_lammps_styles SYSTEM PUBLIC ${_src} ${_src}/GRANULAR)
+# The source tree's headers are byte-identical to Debian's, plus fmt/ and GRANULAR/.
+collapse_lammps_style_options(collapse_lammps_styles PUBLIC ${_src})
 target_link_libraries(collapse_lammps_styles PUBLIC collapse_contact LAMMPS::lammps MPI::MPI_CXX)
-# As the LIGGGHTS styles: the pair loop built for this machine's CPU, no
-# fused multiply-add contraction.
-if(COLLAPSE_NATIVE)
-  target_compile_options(collapse_lammps_styles PRIVATE -march=native)
-endif()
-target_compile_options(collapse_lammps_styles PRIVATE -ffp-contract=off)
 
 add_executable(lammps-collapse ../driver/driver_main.cpp ../driver/collapse_run.cpp ../driver/packing.cpp
   ../driver/checkpoint.cpp ../driver/engine.cpp)
@@ -52,7 +38,9 @@ target_link_libraries(lammps-collapse PRIVATE collapse_lammps_styles collapse_co
 target_compile_definitions(lammps-collapse PRIVATE COLLAPSE_ENGINE="lammps" COLLAPSE_ENGINE_NAME="LAMMPS" COLLAPSE_INSERT_FRACTION=0.15
   COLLAPSE_DEM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
 
-# For a LAMMPS built with the PLUGIN package: `plugin load libcollapse_lammps_plugin.so`.
+# For a LAMMPS 29 Sep 2021 built with the PLUGIN package: `plugin load
+# libcollapse_lammps_plugin.so` (plugin/CMakeLists.txt builds it against
+# another LAMMPS tree).
 add_library(collapse_lammps_plugin MODULE plugin.cpp)
 target_link_libraries(collapse_lammps_plugin PRIVATE collapse_lammps_styles)
 set_target_properties(collapse_lammps_plugin PROPERTIES PREFIX "lib")

@@ -30,6 +30,13 @@ endforeach()
 set_tests_properties(lammps.stock_examples PROPERTIES SKIP_RETURN_CODE 77
   ENVIRONMENT "${_env};LAMMPS_EXAMPLES=${COLLAPSE_LAMMPS_SOURCE}/examples")
 
+# `plugin load` in a LAMMPS built with PLUGIN (scripts/setup.sh
+# --plugin-lammps makes it); exits 77 when that lmp is absent
+set(COLLAPSE_PLUGIN_LMP "${PROJECT_SOURCE_DIR}/third_party/lammps-plugin-build/lmp" CACHE FILEPATH
+    "a LAMMPS 29 Sep 2021 with the PLUGIN package, for lammps.plugin_load")
+set_tests_properties(lammps.plugin_load PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
+  ENVIRONMENT "${_env};COLLAPSE_LAMMPS_PLUGIN=$<TARGET_FILE:collapse_lammps_plugin>;COLLAPSE_PLUGIN_LMP=${COLLAPSE_PLUGIN_LMP};COLLAPSE_LAMMPS_SOURCE=${COLLAPSE_LAMMPS_SOURCE}")
+
 foreach(n energy_budget mpi resume rolling_between_plates)
   add_test(NAME lammps.dem_${n} COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/dem/test_${n}.py
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
