@@ -5,9 +5,11 @@ PLUGIN package from Debian's source package (`scripts/setup.sh
 loads the project's styles and runs the demo a = 1.0 collapse to the same
 result, to the bit, as lammps-collapse.
 
-The collapse is the one the driver runs: `lammps-collapse -case
-cases/demo/a1.0.toml -echo log` records its variables and its sequence of
-`run` commands in log.collapse.lammps; the test writes them as an ordinary
+The collapse is the one the driver runs on the demo a = 1.0 column as it
+was until 2026-12-21 (tests/data/demo_fast/a1.0.toml: 744 grains, qs =
+5e-3, a 10 s run; the quasi-static demo's takes 3 times longer):
+`lammps-collapse -case tests/data/demo_fast/a1.0.toml -echo log` records
+its variables and its sequence of `run` commands in log.collapse.lammps; the test writes them as an ordinary
 input script (the variables, `include ${scripts}/collapse.in`, the runs, a
 `write_data`) and runs it
 
@@ -112,7 +114,7 @@ def main():
         sys.exit(77)
     work = tempfile.mkdtemp(prefix="lammps_plugin_load_")
     drv = os.path.join(work, "driver")
-    run([LAMMPS, "-case", os.path.join(SRC, "cases", "demo", "a1.0.toml"), "-out", drv, "-echo", "log"], work)
+    run([LAMMPS, "-case", os.path.join(SRC, "tests", "data", "demo_fast", "a1.0.toml"), "-out", drv, "-echo", "log"], work)
     script = driver_script(os.path.join(drv, "log.collapse.lammps"))
     variants = {"plugin (project build)": ("plugin load " + PLUGIN + "\nplugin list\n", [PLUGIN_LMP]),
                 "plugin (stand-alone build)": ("plugin load " + standalone_plugin(work) + "\nplugin list\n",

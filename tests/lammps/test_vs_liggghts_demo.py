@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # LIGGGHTS_REFERENCE: needs liggghts-collapse
 """lammps-collapse against liggghts-collapse on the demo a = 1.0 column
-(cases/demo/a1.0.toml, 744 spheres, run until settled), from the same
+(tests/data/demo_fast/a1.0.toml, the demo set as it was until
+2026-12-21, 744 spheres, run until settled), from the same
 packing: the LIGGGHTS packing is written as a data file (LIGGGHTS
 write_data), read by LAMMPS (read_data, write_restart) and handed to
 lammps-collapse with `-var packfile`. Both engines do the same arithmetic
@@ -46,7 +47,7 @@ base = tempfile.mkdtemp(prefix="lammpstest_demo_")
 # the budget test)
 case = os.path.join(base, "demo_a1.0_seed_viscous.toml")
 with open(case, "w") as f:
-    f.write(f'include = "{os.path.join(os.path.abspath(SRC), "cases", "demo", "a1.0.toml")}"\n'
+    f.write(f'include = "{os.path.join(os.path.abspath(SRC), "tests", "data", "demo_fast", "a1.0.toml")}"\n'
             '[dem]\nrolling_resistance = "seed_viscous"\nrolling_friction = 0.0\nrolling_damping = 0.0\n')
 lig, lmp = os.path.join(base, "liggghts"), os.path.join(base, "lammps")
 os.makedirs(lmp)

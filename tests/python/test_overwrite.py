@@ -14,8 +14,9 @@ import h5py
 import pytest
 
 SOURCE = Path(__file__).resolve().parents[2]
-# a short SPH run (about 1 s): the demo a = 1 column for 0.02 s
-CASE_A = f"""include = "{SOURCE}/cases/demo/a1.0.toml"
+# a short SPH run (about 1 s): the demo a = 1 column as it was until
+# 2026-12-21 (tests/data/demo_fast, Courant number 0.3) for 0.02 s
+CASE_A = f"""include = "{SOURCE}/tests/data/demo_fast/a1.0.toml"
 name = "overwrite_a"
 [run]
 end = "time"

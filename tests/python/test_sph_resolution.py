@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """SPH: the deposit converges with resolution (issue: runout converges).
 
-The demo column a = 1.0 at r_i/dx = 6, 8 and 10, accelerated where the
+The demo column a = 1.0 as it was until 2026-12-21 (tests/data/demo_fast:
+qs = 5e-3) at r_i/dx = 6, 8 and 10, accelerated where the
 convergence study (scripts/convergence) shows it costs little: Courant
 number 0.6 (under 1.2 % on every metric) and K/10 (under 3 %); the finest
 run takes about a minute on one core, the other two run beside it. The
@@ -30,7 +31,7 @@ SOURCE = Path(__file__).resolve().parents[2]
 
 
 def test_runout_and_dissipation_converge(bin_dir, tmp_path):
-    base = load_case(SOURCE / "cases" / "demo" / "a1.0.toml")
+    base = load_case(SOURCE / "tests" / "data" / "demo_fast" / "a1.0.toml")
     r_i = base["geometry"]["r_i"]
     jobs = []
     for n in (10, 8, 6):  # finest first: it runs alone on one core
