@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # The standalone SPH solver: library sph_core (used by the tests) and the
 # executable `sph`.
-add_library(sph_core STATIC solver.cpp pair_loop.cpp integrator_predictor_corrector.cpp run.cpp)
+add_library(sph_core STATIC solver.cpp neighbour_search.cpp pair_loop.cpp integrator_predictor_corrector.cpp run.cpp)
 target_include_directories(sph_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sph_core PUBLIC collapse_common OpenMP::OpenMP_CXX Eigen3::Eigen)
 target_compile_options(sph_core PRIVATE -O3 -march=native)
@@ -18,5 +18,6 @@ target_link_libraries(sph_bench PRIVATE sph_core)
 # vectorization. So is solver.cpp, which held the loop before: its boundary
 # refresh evaluates the artificial stress of the mirrors, and vectorized code
 # contracts multiply-adds into FMAs (-march=native) differently, which
-# changed the results of a cohesive case in the last bits.
-set_source_files_properties(pair_loop.cpp solver.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
+# changed the results of a cohesive case in the last bits; and
+# neighbour_search.cpp, whose distance tests came from solver.cpp.
+set_source_files_properties(pair_loop.cpp solver.cpp neighbour_search.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)

@@ -1,17 +1,21 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 //
-// Cell-linked neighbour search. Material particles are sorted by cell (the
-// caller permutes its arrays with the returned order); boundary ("extra")
+// Cell-linked neighbour search. Material particles are sorted by cell (every
+// per-particle array of the state permuted alike); boundary ("extra")
 // particles are binned by index. The pair lists are half lists for
 // material-material pairs (j > i) and full lists of boundary neighbours, kept
-// per thread for a static partition of the material particles, so that the
-// pair loops of every stage run without locks and in a fixed order.
+// per thread for a static partition of the material particles, balanced by
+// pair work, so that the pair loops of every stage run without locks and in
+// a fixed order. The solver (solver.cpp) calls it at each rebuild: sort,
+// then (after it has placed the boundary particles) bin, balance, build.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include "sph/particle_state.hpp"
 
 namespace sph {
 
@@ -58,6 +62,34 @@ struct PairLists {
   std::vector<long> begin;
   std::vector<int> n_mat, n_mirror, n_wall;
   std::vector<long> range;  // thread t handles [range[t], range[t+1])
+};
+
+// The search's state between two rebuilds: the grid, the cell of every
+// particle, the lists.
+class CellLinkedSearch {
+ public:
+  // Arrays for n material particles on `threads` threads.
+  void size(std::size_t n, int threads);
+  // Capacity for `cap` boundary particles.
+  void reserve_extras(std::size_t cap);
+  // A grid of cells of size `cutoff` over the material, and the material
+  // sorted by cell (a stable counting sort), every array of s permuted alike.
+  void sort_material(ParticleState& s, double cutoff);
+  // The boundary particles binned in the material's grid.
+  void bin_extras(const ExtraParticles& ex);
+  // The particle range of each thread, by estimated pair work (lists().range).
+  void balance_threads(long n, int threads);
+  // Each thread's pair lists within the squared distance cut2.
+  void build_lists(const ParticleState& s, const ExtraParticles& ex, double cut2, int threads);
+  const PairLists& lists() const { return pl_; }
+
+ private:
+  CellGrid grid_;
+  std::vector<long> cstart_, ecstart_, cell_work_;  // cell_work_: pair work estimate per cell (thread balance)
+  std::vector<int> cell_of_, ecell_of_, order_, eorder_;
+  std::vector<double> scratch_;
+  std::vector<long> scratch_id_;
+  PairLists pl_;
 };
 
 }  // namespace sph

@@ -82,17 +82,7 @@ void Solver::size_buffers() {
     r.asR.assign(6 * n, 0.0);
     r.astens.assign(n, 0);
   }
-  cell_of_.resize(n);
-  order_.resize(n);
-  scratch_.reserve(std::max<std::size_t>(9 * n, 64));
-  scratch_id_.reserve(n);
-  pl_.lists.assign(threads_, {});
-  for (auto& l : pl_.lists) l.reserve(64 * (n / threads_ + 1));
-  pl_.begin.resize(n);
-  pl_.n_mat.resize(n);
-  pl_.n_mirror.resize(n);
-  pl_.n_wall.resize(n);
-  pl_.range.resize(threads_ + 1);
+  search_.size(n, threads_);
 }
 
 // Capacity of the boundary particles' arrays: mirrors (at most 8 per
@@ -119,8 +109,7 @@ void Solver::reserve_extras() {
   x.inv_rho.reserve(cap);
   x.norm.reserve(3 * cap_w);
   x.wq.reserve(cap_w);
-  ecell_of_.reserve(cap);
-  eorder_.reserve(cap);
+  search_.reserve_extras(cap);
   rates_.wdrho.assign(threads_, {});
   for (auto& w : rates_.wdrho) w.reserve(cap_w);
 }
@@ -192,56 +181,6 @@ void Solver::refresh_extras(double t, bool half) {
   }
 }
 
-// The material particles sorted by cell of a grid over them (a stable
-// counting sort), every per-particle array permuted alike.
-void Solver::sort_material_by_cell() {
-  ParticleState& s = state_;
-  const long n = static_cast<long>(s.n);
-  // ---- grid over the material
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (long i = 0; i < n; ++i)
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], s.pos[3 * i + d]);
-      hi[d] = std::max(hi[d], s.pos[3 * i + d]);
-    }
-  grid_.setup(lo, hi, cutoff_, cutoff_);
-  const long nc = grid_.ncell;
-  // ---- sort the material by cell (stable counting sort)
-  cstart_.assign(nc + 1, 0);
-  for (long i = 0; i < n; ++i) {
-    int c[3] = {0, 0, 0};
-    grid_.coords(&s.pos[3 * i], c);
-    cell_of_[i] = static_cast<int>(grid_.index(c));
-    ++cstart_[cell_of_[i] + 1];
-  }
-  for (long c = 0; c < nc; ++c) cstart_[c + 1] += cstart_[c];
-  {
-    // order_[new] = old
-    std::vector<long>& fill = ecstart_;  // reuse as cursor
-    fill.assign(cstart_.begin(), cstart_.end() - 1);
-    for (long i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<int>(i);
-  }
-  auto permute = [&](std::vector<double>& a, int comps) {
-    scratch_.resize(a.size());
-    for (long k = 0; k < n; ++k)
-      for (int c = 0; c < comps; ++c) scratch_[k * comps + c] = a[order_[k] * comps + c];
-    std::copy(scratch_.begin(), scratch_.end(), a.begin());
-  };
-  permute(s.pos, 3);
-  permute(s.vel, 3);
-  permute(s.rho, 1);
-  permute(s.sig, 6);
-  permute(s.eps_p, 1);
-  scratch_id_.resize(n);
-  for (long k = 0; k < n; ++k) scratch_id_[k] = s.id[order_[k]];
-  std::copy(scratch_id_.begin(), scratch_id_.end(), s.id.begin());
-  for (long i = 0; i < n; ++i) {
-    int c[3] = {0, 0, 0};
-    grid_.coords(&s.pos[3 * i], c);
-    cell_of_[i] = static_cast<int>(grid_.index(c));
-  }
-}
-
 // The boundary particles (ghosts of the base, the wall's) and their arrays.
 void Solver::size_extras() {
   const ParticleState& s = state_;
@@ -265,146 +204,18 @@ void Solver::size_extras() {
   for (auto& w : rates_.wdrho) w.resize(ex.nw);
 }
 
-// The boundary particles binned in the material's grid.
-void Solver::bin_extras() {
-  const ExtraParticles& ex = extras_;
-  const long nc = grid_.ncell;
-  const std::size_t ne = ex.nm + ex.nw;
-  ecell_of_.resize(ne);
-  ecstart_.assign(nc + 1, 0);
-  for (std::size_t k = 0; k < ne; ++k) {
-    int c[3] = {0, 0, 0};
-    if (grid_.coords(&ex.pos[3 * k], c)) {
-      ecell_of_[k] = static_cast<int>(grid_.index(c));
-      ++ecstart_[ecell_of_[k] + 1];
-    } else {
-      ecell_of_[k] = -1;
-    }
-  }
-  for (long c = 0; c < nc; ++c) ecstart_[c + 1] += ecstart_[c];
-  eorder_.resize(ecstart_[nc]);
-  {
-    std::vector<double>& cur = scratch_;
-    cur.assign(ecstart_.begin(), ecstart_.end() - 1);
-    for (std::size_t k = 0; k < ne; ++k)
-      if (ecell_of_[k] >= 0) eorder_[static_cast<long>(cur[ecell_of_[k]]++)] = static_cast<int>(k);
-  }
-}
-
 void Solver::rebuild() {
   ++builds_;
-  sort_material_by_cell();
+  search_.sort_material(state_, cutoff_);
   size_extras();
   refresh_extras(t_, false);
-  bin_extras();
+  search_.bin_extras(extras_);
   // ---- pair lists
-  balance_thread_ranges();
-  build_pair_lists(cutoff_ * cutoff_);
+  search_.balance_threads(static_cast<long>(state_.n), threads_);
+  search_.build_lists(state_, extras_, cutoff_ * cutoff_, threads_);
   state_.ref_pos = state_.pos;
   ref_wall_radius_ = wall_radius();
   need_rebuild_ = false;
-}
-
-void Solver::balance_thread_ranges() {
-  // Thread t builds and evaluates the pair lists of particles
-  // [range[t], range[t+1]). An even split by particle count would give thread 0
-  // the base layer with all its mirror pairs (54 % of the pair work with 2
-  // threads on the paper's a = 2 column), so the split is by estimated pair
-  // work instead: a particle's candidates are the material particles of its
-  // 27 cells (half of them: half lists) and the extras there. From the cell
-  // counts of the current state only, so a resumed run splits the same way.
-  const long n = static_cast<long>(state_.n);
-  const int T = threads_;
-  pl_.range[0] = 0;
-  pl_.range[T] = n;
-  if (T == 1) return;
-  const long nc = grid_.ncell;
-  const int* d = grid_.dims;
-  std::vector<long>& wcell = cell_work_;
-  wcell.assign(nc, 0);
-  for (int z = 0; z < d[2]; ++z)
-    for (int y = 0; y < d[1]; ++y)
-      for (int x = 0; x < d[0]; ++x) {
-        long w = 0;
-        for (int z2 = std::max(z - 1, 0); z2 <= std::min(z + 1, d[2] - 1); ++z2)
-          for (int y2 = std::max(y - 1, 0); y2 <= std::min(y + 1, d[1] - 1); ++y2)
-            for (int x2 = std::max(x - 1, 0); x2 <= std::min(x + 1, d[0] - 1); ++x2) {
-              const long c = (static_cast<long>(z2) * d[1] + y2) * d[0] + x2;
-              w += (cstart_[c + 1] - cstart_[c]) + 2 * (ecstart_[c + 1] - ecstart_[c]);
-            }
-        wcell[(static_cast<long>(z) * d[1] + y) * d[0] + x] = w;  // twice the estimate
-      }
-  long total = 0;
-  for (long i = 0; i < n; ++i) total += wcell[cell_of_[i]];
-  long acc = 0, i = 0;
-  for (int t = 1; t < T; ++t) {
-    const long target = total * t / T;
-    while (i < n && acc + wcell[cell_of_[i]] <= target) acc += wcell[cell_of_[i++]];
-    pl_.range[t] = i;
-  }
-}
-
-void Solver::build_pair_lists(double cut2) {
-  const ParticleState& s = state_;
-  const ExtraParticles& ex = extras_;
-  const int T = threads_;
-#pragma omp parallel num_threads(T)
-  {
-    const int t = omp_get_thread_num();
-    std::vector<int>& list = pl_.lists[t];
-    list.clear();
-    thread_local std::vector<int> walls;
-    walls.clear();
-    for (long i = pl_.range[t]; i < pl_.range[t + 1]; ++i) {
-      int c[3] = {0, 0, 0};
-      grid_.coords(&s.pos[3 * i], c);
-      const double xi = s.pos[3 * i], yi = s.pos[3 * i + 1], zi = s.pos[3 * i + 2];
-      pl_.begin[i] = static_cast<long>(list.size());
-      int cm = 0, cg = 0;
-      walls.clear();
-      for (int pass = 0; pass < 2; ++pass) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const int z = c[2] + dz;
-          if (z < 0 || z >= grid_.dims[2]) continue;
-          for (int dy = -1; dy <= 1; ++dy) {
-            const int y = c[1] + dy;
-            if (y < 0 || y >= grid_.dims[1]) continue;
-            for (int dx = -1; dx <= 1; ++dx) {
-              const int x = c[0] + dx;
-              if (x < 0 || x >= grid_.dims[0]) continue;
-              const long cell = (static_cast<long>(z) * grid_.dims[1] + y) * grid_.dims[0] + x;
-              if (pass == 0) {
-                for (long j = std::max<long>(cstart_[cell], i + 1); j < cstart_[cell + 1]; ++j) {
-                  const double ax = xi - s.pos[3 * j], ay = yi - s.pos[3 * j + 1], az = zi - s.pos[3 * j + 2];
-                  if (ax * ax + ay * ay + az * az < cut2) {
-                    list.push_back(static_cast<int>(j));
-                    ++cm;
-                  }
-                }
-              } else {
-                for (long q = ecstart_[cell]; q < ecstart_[cell + 1]; ++q) {
-                  const int k = eorder_[q];
-                  const double ax = xi - ex.pos[3 * k], ay = yi - ex.pos[3 * k + 1], az = zi - ex.pos[3 * k + 2];
-                  if (ax * ax + ay * ay + az * az < cut2) {
-                    if (static_cast<std::size_t>(k) < ex.nm) {
-                      list.push_back(k);
-                      ++cg;
-                    } else {
-                      walls.push_back(k);
-                    }
-                  }
-                }
-              }
-            }
-          }
-        }
-      }
-      pl_.n_mat[i] = cm;
-      pl_.n_mirror[i] = cg;
-      pl_.n_wall[i] = static_cast<int>(walls.size());
-      list.insert(list.end(), walls.begin(), walls.end());
-    }
-  }
 }
 
 bool Solver::check_state() {
@@ -451,10 +262,10 @@ bool Solver::step(double dt) {
   }
   if (need_rebuild_) rebuild();
   else refresh_extras(t_, false);
-  rates_fn_(pair_context(), state_, extras_, pl_, false, rates_);
+  rates_fn_(pair_context(), state_, extras_, search_.lists(), false, rates_);
   update_fn_(update_context(), state_, rates_, tallies_, dt, true);
   refresh_extras(t_ + 0.5 * dt, true);
-  rates_fn_(pair_context(), state_, extras_, pl_, true, rates_);
+  rates_fn_(pair_context(), state_, extras_, search_.lists(), true, rates_);
   const UpdateFlags f = update_fn_(update_context(), state_, rates_, tallies_, dt, false);
   if (f.rebuild) need_rebuild_ = true;
   if (f.diverged) div_.diverged = true;
@@ -463,7 +274,7 @@ bool Solver::step(double dt) {
   tallies_.artificial_stress += rates_.sum.as * dt;
   tallies_.base_work += rates_.sum.mirror * dt;
   long pairs = 0;
-  for (const auto& l : pl_.lists) pairs += static_cast<long>(l.size());
+  for (const auto& l : search_.lists().lists) pairs += static_cast<long>(l.size());
   pairs_processed_ += 2 * pairs;
   t_ += dt;
   ++step_;
@@ -473,7 +284,7 @@ bool Solver::step(double dt) {
 
 long Solver::listed_pairs() const {
   long n = 0;
-  for (const auto& l : pl_.lists) n += static_cast<long>(l.size());
+  for (const auto& l : search_.lists().lists) n += static_cast<long>(l.size());
   return n;
 }
 
@@ -482,11 +293,12 @@ long Solver::interacting_pairs() const {
   const ExtraParticles& ex = extras_;
   const double s2 = support_ * support_;
   long cnt = 0;
-  for (int t = 0; t < threads_ && t < static_cast<int>(pl_.lists.size()); ++t) {
-    const std::vector<int>& list = pl_.lists[t];
-    for (long i = pl_.range[t]; i < pl_.range[t + 1]; ++i) {
-      const int* nb = list.data() + pl_.begin[i];
-      const int cm = pl_.n_mat[i], ce = pl_.n_mirror[i] + pl_.n_wall[i];
+  const PairLists& pl = search_.lists();
+  for (int t = 0; t < threads_ && t < static_cast<int>(pl.lists.size()); ++t) {
+    const std::vector<int>& list = pl.lists[t];
+    for (long i = pl.range[t]; i < pl.range[t + 1]; ++i) {
+      const int* nb = list.data() + pl.begin[i];
+      const int cm = pl.n_mat[i], ce = pl.n_mirror[i] + pl.n_wall[i];
       for (int k = 0; k < cm + ce; ++k) {
         const int j = nb[k];
         const double* q = k < cm ? &s.pos[3 * j] : &ex.pos[3 * j];

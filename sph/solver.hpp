@@ -134,11 +134,7 @@ class Solver {
 
  private:
   void rebuild();
-  void sort_material_by_cell();  // parts of rebuild()
-  void size_extras();
-  void bin_extras();
-  void balance_thread_ranges();       // sets pl_.range
-  void build_pair_lists(double cut2);  // for the thread ranges in pl_.range
+  void size_extras();  // part of rebuild()
   void refresh_extras(double t, bool half);
   void size_buffers();    // parts of set_particles()
   void reserve_extras();
@@ -162,13 +158,7 @@ class Solver {
   bool need_rebuild_ = true;
   StageRates rates_;
   ExtraParticles extras_;
-  // neighbour search
-  CellGrid grid_;
-  std::vector<long> cstart_, ecstart_, cell_work_;  // cell_work_: pair work estimate per cell (thread balance)
-  std::vector<int> cell_of_, ecell_of_, order_, eorder_;
-  std::vector<double> scratch_;
-  std::vector<long> scratch_id_;
-  PairLists pl_;
+  CellLinkedSearch search_;  // neighbour_search.hpp
   Tallies tallies_;
   Diverged div_;
   long pairs_processed_ = 0, builds_ = 0;
