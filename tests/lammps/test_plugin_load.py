@@ -21,11 +21,12 @@ input script (the variables, `include ${scripts}/collapse.in`, the runs, a
   3. through lammps-collapse (Debian's LAMMPS, the styles registered by the
      driver).
 
-Asserted: every thermo line (the budget's and the wall's columns at every
-output) identical in the three, at least MIN_THERMO lines; the final
-write_data identical in its Atoms and Velocities sections (every position,
-velocity and angular velocity to the last digit); and those final positions
-equal, as doubles, to the last frame of the driver's own dem.h5. Skipped
+Asserted, by the stock examples' comparison (tests/dem/stock_examples.py):
+every thermo line (the budget's and the wall's columns at every output)
+identical in the three, at least MIN_THERMO lines, and the final write_data
+identical after its banner line (every position, velocity and angular
+velocity to the last digit); and those final positions equal, as doubles,
+to the last frame of the driver's own dem.h5. Skipped
 (status 77) only when the LAMMPS with PLUGIN is absent."""
 import os
 import re
@@ -37,6 +38,8 @@ import tempfile
 import h5py
 import numpy as np
 
+import stock_examples as S  # thermo_lines, compare: as the stock examples' tests compare runs
+
 SRC = os.path.abspath(os.environ.get("COLLAPSE_SOURCE_DIR",
                                      os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")))
 BUILD = os.path.abspath(os.environ.get("COLLAPSE_BUILD_DIR", os.path.join(SRC, "build")))
@@ -46,6 +49,8 @@ PLUGIN_LMP = os.environ.get("COLLAPSE_PLUGIN_LMP") or os.path.join(SRC, "third_p
                                                                     "lmp")
 LAMMPS_TREE = os.environ.get("COLLAPSE_LAMMPS_SOURCE") or os.path.join(SRC, "third_party", "lammps-src")
 MIN_THERMO = 20
+sys.path.insert(0, os.path.join(SRC, "scripts"))
+from collapse.driver_log import driver_runs, driver_variables  # noqa: E402
 STYLES = {"gran/lsd", "rotational/resistance", "wall/expanding_cylinder", "wall/base_plane", "energy/budget"}
 
 
@@ -56,47 +61,28 @@ def run(cmd, cwd):
 
 
 def driver_script(log):
-    """The driver's collapse as an input script: its `variable NAME string
-    VALUE` commands before the collapse script's first command, then that
-    script, then its `run` commands in order."""
-    lines, runs, in_script = [], [], False
-    with open(log) as f:
-        for line in f:
-            s = line.strip()
-            if s.startswith("atom_style"):
-                in_script = True
-            if not in_script and re.match(r"variable \S+ string \S+$", s):
-                lines.append(s)
-            elif in_script and re.match(r"run \d+( pre no post no)?$", s):
-                runs.append(s)
-    assert lines and runs, f"{log}: no variables or no run commands (was the driver run with -echo log?)"
-    return "\n".join(lines + ["include ${scripts}/collapse.in"] + runs) + "\n"
+    """The driver's collapse as an input script: its variables, the collapse
+    script, its `run` commands in order (collapse.driver_log)."""
+    v, runs = driver_variables(log), driver_runs(log)
+    assert v and runs, f"{log}: no variables or no run commands (was the driver run with -echo log?)"
+    return "\n".join([f"variable {k} string {x}" for k, x in v.items()] + ["include ${scripts}/collapse.in"]
+                     + runs) + "\n"
 
 
-def thermo_lines(log):
-    """The rows of numbers under each thermo header."""
-    rows = []
-    with open(log) as f:
-        for line in f:
-            if re.match(r"^\s*\d+(\s+[-+0-9.eE]+)+\s*$", line):
-                rows.append(line.rstrip())
-    return rows
-
-
-def sections(data, names=("Atoms", "Velocities")):
-    out, cur = {}, None
+def atoms_positions(data):
+    """Every atom's position from a write_data file of atom style sphere, by atom id."""
+    rows, inside = [], False
     with open(data) as f:
         for line in f:
-            s = line.strip()
-            head = s.split("#")[0].strip()
-            if head in names:
-                cur = head
-                out[cur] = []
-            elif cur and s and re.match(r"^[A-Z][a-z]", s):
-                cur = None
-            elif cur and s:
-                out[cur].append(s)
-    return out
+            s = line.split("#")[0].strip()
+            if s == "Atoms":
+                inside = True
+            elif inside and s and s[0].isalpha():
+                break
+            elif inside and s:
+                w = s.split()
+                rows.append((int(w[0]), [float(x) for x in w[4:7]]))
+    return np.array([x for _i, x in sorted(rows)])
 
 
 def standalone_plugin(work):
@@ -130,37 +116,23 @@ def main():
         if head:  # `plugin list`: the five styles, each by its name
             listed = set(re.findall(r"^\s*\d+: (?:pair|fix) style plugin (\S+)", p.stdout, re.M))
             assert listed == STYLES, f"{k}: the plugin registered {sorted(listed)}, not {sorted(STYLES)}:\n" + p.stdout[:2000]
-        thermo[k] = thermo_lines(os.path.join(d, "log.lammps"))
-        data[k] = sections(os.path.join(d, "final.data"))
-    ref = thermo["lammps-collapse"]
-    fails = []
-    print(f"{len(script.splitlines())} commands, {len(ref)} thermo lines, "
-          f"{len(data['lammps-collapse'].get('Atoms', []))} atoms")
-    if len(ref) < MIN_THERMO:
-        fails.append(f"only {len(ref)} thermo lines (< {MIN_THERMO})")
-    for k in variants:
-        if thermo[k] != ref:
-            bad = next(i for i, (a, b) in enumerate(zip(thermo[k] + [""], ref + [""])) if a != b)
-            fails.append(f"{k}: thermo line {bad} differs: {thermo[k][bad:bad + 1]} vs {ref[bad:bad + 1]}")
-        for sec in ("Atoms", "Velocities"):
-            if data[k].get(sec) != data["lammps-collapse"].get(sec) or not data[k].get(sec):
-                fails.append(f"{k}: final {sec} differ from lammps-collapse's")
+        with open(os.path.join(d, "log.lammps")) as f:
+            thermo[k] = S.thermo_lines(f.read())
+        with open(os.path.join(d, "final.data")) as f:
+            data[k] = f.read()
+    print(f"{len(script.splitlines())} commands, {len(thermo['lammps-collapse'])} thermo lines")
+    for k in variants:  # every thermo line and the final data file (after its banner) the same
+        S.compare(k, thermo["lammps-collapse"], thermo[k], MIN_THERMO, data["lammps-collapse"], data[k])
+        print(f"{k:28s} {len(thermo[k])} thermo lines, last: {thermo[k][-1].split()}")
     # the same state as the driver's own last frame
-    atoms = sorted((int(s.split()[0]), [float(v) for v in s.split()[4:7]]) for s in data["lammps-collapse"]["Atoms"])
-    x = np.array([a[1] for a in atoms])
+    x = atoms_positions(os.path.join(work, "lammps_collapse", "final.data"))
     with h5py.File(os.path.join(drv, "dem.h5"), "r") as f:
         last = sorted(f["frames"].keys())[-1]
         xh = f["frames"][last]["position"][...]
-    if x.shape != xh.shape or not np.array_equal(x, xh):
-        d = np.max(np.abs(x - xh)) if x.shape == xh.shape else float("nan")
-        fails.append(f"final positions differ from the driver's dem.h5 frame {last} (max |dx| = {d:.3g} m)")
-    else:
-        print(f"final positions equal to the driver's dem.h5 frame {last} ({x.shape[0]} grains)")
-    for k in variants:
-        print(f"{k:28s} {len(thermo[k])} thermo lines, last: {thermo[k][-1].split()}")
-    if fails:
-        print("FAIL:\n  " + "\n  ".join(fails))
-        sys.exit(1)
+    same = x.shape == xh.shape and np.array_equal(x, xh)
+    assert same, (f"final positions differ from the driver's dem.h5 frame {last} (max |dx| = "
+                  f"{np.max(np.abs(x - xh)) if x.shape == xh.shape else float('nan'):.3g} m)")
+    print(f"final positions equal to the driver's dem.h5 frame {last} ({x.shape[0]} grains)")
     shutil.rmtree(work, ignore_errors=True)
     print("PASS")
 
