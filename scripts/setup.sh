@@ -110,7 +110,9 @@ if [ "$(id -u)" -eq 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 fi
 
-if [ ! -f build/CMakeCache.txt ]; then
+# configured anew also when a configuration was interrupted (a cache
+# without its Makefile: the build would stop at "No rule to make target")
+if [ ! -f build/CMakeCache.txt ] || [ ! -f build/Makefile ]; then
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 fi
 cmake --build build -j"$(nproc)"
