@@ -81,6 +81,22 @@ def test_rung_labels_name_what_the_rung_is():
     assert conv._rung_label(case, "dem.dt_fraction", 0.05) == "0.05"
 
 
+def test_sph_resolution_rungs_in_whole_layers():
+    """--rungs sph:resolution=h_i/N gives dx = h_i / N (the case's own dx
+    where that is the same spacing), so a fourth rung joins the runs of the
+    preset's three; other forms are refused by name."""
+    conv = _convergence()
+    case = load_case(SOURCE_DIR / "cases" / "paper" / "a0.55.toml")
+    h_i = case["geometry"]["h_i"]
+    lad = conv.ladders(case, False, "paper", ["sph:resolution=h_i/4,h_i/6,h_i/8,h_i/12"])
+    dxs = lad["sph"]["resolution"][1]
+    assert dxs[1] == case["sph"]["dx"]                      # h_i/6 is the case's rung
+    assert dxs == [h_i / 4, case["sph"]["dx"], h_i / 8, h_i / 12]
+    assert dxs[:3] == conv.ladders(case, False, "paper")["sph"]["resolution"][1]  # the preset's run directories
+    with pytest.raises(SystemExit, match="h_i/N"):
+        conv.ladders(case, False, "paper", ["sph:resolution=h_i/x"])
+
+
 def test_runs_find_their_case_with_a_relative_results_directory(tmp_path, monkeypatch):
     """Each rung starts in its own directory: the case file it is given must
     be found from there, also when --results is relative (it was not)."""
