@@ -26,11 +26,16 @@ struct ArtificialViscosityMonaghan1992 {
   // Pi_ij for a pair with v_ij . x_ij = vr, |x_ij|^2 = r2. Branch-free
   // (approaching and separating pairs are mixed at random, and a branch cost
   // about a quarter of the material pair loop): for a separating pair vr is
-  // clipped to 0, so mu = 0 and Pi = +0 exactly, the same as skipping it.
+  // clipped to 0, so mu = 0 and Pi = -0 exactly, the same as skipping it.
+  // mu (beta mu - alpha c) / rho_ij with mu = h ur / A, A = r^2 + eta^2, is
+  // taken over one division, h ur (beta h ur - alpha c A) 2 / (A^2 (rho_i +
+  // rho_j)): the same formula, rounded otherwise; 2 % fewer seconds a step
+  // on the paper a = 2.0 column than two divisions.
   double Pi(double vr, double r2, double rho_i, double rho_j) const {
     const double ur = std::min(vr, 0.0);
-    const double mu = h * ur / (r2 + eta2);
-    return (-alpha_c * mu + beta * mu * mu) * 2.0 / (rho_i + rho_j);
+    const double A = r2 + eta2;
+    const double hu = h * ur;
+    return hu * (beta * hu - alpha_c * A) * 2.0 / (A * A * (rho_i + rho_j));
   }
 };
 

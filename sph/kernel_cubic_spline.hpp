@@ -44,14 +44,15 @@ struct KernelCubicSpline {
     return 0.0;
   }
   // F(r) = (dW/dr) / r, so that grad_i W_ij = F(r) (x_i - x_j). Finite at r -> 0.
+  // Branch-free (both pieces computed, one selected: the same value as a
+  // branch), so that the pair loop vectorises across neighbours; the outer
+  // piece's 1/r is not used where r -> 0.
   double F(double r) const {
     const double q = r * inv_h;
-    if (q < 1.0) return sigma * inv_h * inv_h * (-3.0 + 2.25 * q);
-    if (q < 2.0) {
-      const double t = 2.0 - q;
-      return -0.75 * sigma * inv_h * t * t / r;
-    }
-    return 0.0;
+    const double t = 2.0 - q;
+    const double inner = sigma * inv_h * inv_h * (-3.0 + 2.25 * q);
+    const double outer = -0.75 * sigma * inv_h * t * t / r;
+    return q < 1.0 ? inner : (q < 2.0 ? outer : 0.0);
   }
 };
 

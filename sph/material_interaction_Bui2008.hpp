@@ -18,6 +18,7 @@
 // reference, every store into the rate buffers could alias them).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -114,44 +115,145 @@ inline void add_velocity_gradient(double* L, double c, const double u[3], const 
   L[6] -= c * u[2] * g[0]; L[7] -= c * u[2] * g[1]; L[8] -= c * u[2] * g[2];
 }
 
+// The vectorised pair loops (material_pairs, and wall_pairs of
+// dynamic_boundary_Crespo2007.hpp) take a particle's list in blocks of
+// kPairBlock neighbours and SIMD vectors of kPairLanes.
+constexpr int kPairBlock = 64, kPairLanes = 8;
+
+// Their first pass: of the neighbours nb[0, count) (count <= kPairBlock),
+// those whose positions (pos, three per particle) are within the squared
+// support supp2 of (xi, yi, zi), in list order, into jj; returns their
+// number. Branch-free: about a quarter of the listed pairs are in the
+// skin, at random, and a branch on it would be mispredicted as often.
+[[gnu::always_inline]] inline int within_support(const double* pos, double xi, double yi, double zi, double supp2,
+                                                 const int* nb, int count, int* jj) {
+  int n = 0;
+  for (int k = 0; k < count; ++k) {
+    const int j = nb[k];
+    const double dx = xi - pos[3 * j], dy = yi - pos[3 * j + 1], dz = zi - pos[3 * j + 2];
+    jj[n] = j;
+    n += (dx * dx + dy * dy + dz * dz < supp2) ? 1 : 0;
+  }
+  return n;
+}
+
 // The material pairs of particle i (its half list nb[0, count), j > i):
 // adds the pair terms to i's sums ri and to j's rows of the thread's
-// buffers acc, drho, L.
+// buffers acc, drho, L. The list is taken in blocks of kPairBlock neighbours,
+// each in three passes:
+//   1. the neighbours within the support, in list order (branch-free: a
+//      quarter of the listed pairs are in the skin, at random);
+//   2. the pair terms of those neighbours, vectorised across them (`omp
+//      simd`, kPairLanes lanes; i's sums are lane sums, added to ri once per
+//      block, so they are summed in another order than pair by pair: the
+//      results differ from a scalar loop's in round-off);
+//   3. j's rows, one neighbour after the other (a scatter: the rows of a
+//      block are distinct, but scattered stores do not vectorise well).
+// Measured on the paper a = 2.0 column (one thread, 2026-12-21): 7 % fewer
+// seconds a step than the scalar loop; gathers (-mtune-ctrl=use_gather)
+// were 7 % slower than the compiler's element-wise loads, and copying j's
+// data into columns in pass 1 was 14 % slower.
+// The artificial stress, where there is tension (rare in a granular
+// column), is added in pass 3: the force is linear in the stress sum S, so
+// its part m (f^n (R_i + R_j)) g is added to the force of pass 2.
 template <class Kern, bool AV, bool AS>
 [[gnu::always_inline]] inline void material_pairs(const Kern kern, const ArtificialViscosityMonaghan1992 av,
                            const ArtificialStressGray2001& as, const StageView s, long i, const ParticleI pi,
                            const int* nb, int count, RatesI& ri, double* acc, double* drho, double* L,
                            StagePowers& pw) {
   const double m = s.m;
-  for (int k = 0; k < count; ++k) {
-    const int j = nb[k];
-    PairGeometry q;
-    if (!q.set(kern, pi.x, s.P + 3 * j, s.supp2)) continue;
-    const double u[3] = {pi.v[0] - s.V[3 * j], pi.v[1] - s.V[3 * j + 1], pi.v[2] - s.V[3 * j + 2]};
-    const double ug = dot3(u, q.g);
-    double S[6];
-    stress_sum(pi.T, s.sr2 + 6 * j, S);
-    if (AS && (s.astens[i] | s.astens[j])) {  // only where there is tension (rare in a granular column)
-      // its power on the pair: m (a_i . v_i) m + m (a_j . v_j) m = m^2 (A g) . u
-      pw.as += m * m * as.add_pair(as.factor(kern.W(q.r)), s.asR + 6 * i, s.asR + 6 * j, q.g, u, S);
+  const double mi = m * pi.inv_rho;  // m_i / rho_i, the coefficient of j's velocity gradient
+  // loop invariants as scalars, array bases as locals (the vectoriser
+  // takes neither through the by-value structs)
+  const double xi = pi.x[0], yi = pi.x[1], zi = pi.x[2];
+  const double vxi = pi.v[0], vyi = pi.v[1], vzi = pi.v[2];
+  const double T0 = pi.T[0], T1 = pi.T[1], T2 = pi.T[2], T3 = pi.T[3], T4 = pi.T[4], T5 = pi.T[5];
+  const double* const P = s.P;
+  const double* const V = s.V;
+  const double* const R = s.R;
+  const double* const sr2 = s.sr2;
+  const double* const inv_rho = s.inv_rho;
+  const double supp2 = s.supp2;
+  int jj[kPairBlock + kPairLanes];
+  double bf[3][kPairBlock + kPairLanes], bu[3][kPairBlock + kPairLanes], bg[3][kPairBlock + kPairLanes];
+  double bdr[kPairBlock + kPairLanes], br[kPairBlock + kPairLanes];
+  for (int k0 = 0; k0 < count; k0 += kPairBlock) {
+    const int kn = std::min(kPairBlock, count - k0);
+    // 1. within the support
+    const int n = within_support(P, xi, yi, zi, supp2, nb + k0, kn, jj);
+    // padded to whole SIMD vectors with i itself: x_ii = 0 and v_ii = 0
+    // give g = 0, u = 0 and Pi = 0, so its terms are exact zeros (no
+    // scalar remainder loop); pass 3 takes the n real ones
+    const int n_padded = (n + kPairLanes - 1) / kPairLanes * kPairLanes;
+    for (int k = n; k < n_padded; ++k) jj[k] = static_cast<int>(i);
+    // 2. the pair terms (the operations of PairGeometry, stress_force and
+    // add_velocity_gradient, in their order; j's stress as sr2[6 j + c],
+    // not through a pointer to its row, which the vectoriser cannot load)
+    double a0 = 0, a1 = 0, a2 = 0, dr = 0, pav = 0;
+    double l0 = 0, l1 = 0, l2 = 0, l3 = 0, l4 = 0, l5 = 0, l6 = 0, l7 = 0, l8 = 0;
+#pragma omp simd simdlen(kPairLanes) reduction(+ : a0, a1, a2, dr, pav, l0, l1, l2, l3, l4, l5, l6, l7, l8)
+    for (int k = 0; k < n_padded; ++k) {
+      const int j = jj[k];
+      const double d0 = xi - P[3 * j], d1 = yi - P[3 * j + 1], d2 = zi - P[3 * j + 2];
+      const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
+      const double r = std::sqrt(r2);
+      const double F = kern.F(r);
+      const double g0 = F * d0, g1 = F * d1, g2 = F * d2;
+      const double u0 = vxi - V[3 * j], u1 = vyi - V[3 * j + 1], u2 = vzi - V[3 * j + 2];
+      const double ug = u0 * g0 + u1 * g1 + u2 * g2;
+      double S0 = T0 + sr2[6 * j], S1 = T1 + sr2[6 * j + 1], S2 = T2 + sr2[6 * j + 2];
+      const double S3 = T3 + sr2[6 * j + 3], S4 = T4 + sr2[6 * j + 4], S5 = T5 + sr2[6 * j + 5];
+      if constexpr (AV) {
+        const double Pi = av.Pi(u0 * d0 + u1 * d1 + u2 * d2, r2, pi.rho, R[j]);
+        S0 -= Pi;
+        S1 -= Pi;
+        S2 -= Pi;
+        pav += m * m * Pi * ug;
+      }
+      const double f0 = m * (S0 * g0 + S3 * g1 + S4 * g2);
+      const double f1 = m * (S3 * g0 + S1 * g1 + S5 * g2);
+      const double f2 = m * (S4 * g0 + S5 * g1 + S2 * g2);
+      a0 += f0;
+      a1 += f1;
+      a2 += f2;
+      dr += m * ug;
+      const double c = m * inv_rho[j];
+      l0 -= c * u0 * g0; l1 -= c * u0 * g1; l2 -= c * u0 * g2;
+      l3 -= c * u1 * g0; l4 -= c * u1 * g1; l5 -= c * u1 * g2;
+      l6 -= c * u2 * g0; l7 -= c * u2 * g1; l8 -= c * u2 * g2;
+      bf[0][k] = f0; bf[1][k] = f1; bf[2][k] = f2;
+      bu[0][k] = u0; bu[1][k] = u1; bu[2][k] = u2;
+      bg[0][k] = g0; bg[1][k] = g1; bg[2][k] = g2;
+      bdr[k] = m * ug;
+      if constexpr (AS) br[k] = r;
     }
-    if constexpr (AV) {
-      const double Pi = av.Pi(dot3(u, q.d), q.r2, pi.rho, s.R[j]);
-      S[0] -= Pi;
-      S[1] -= Pi;
-      S[2] -= Pi;
-      pw.av += m * m * Pi * ug;
+    ri.a[0] += a0; ri.a[1] += a1; ri.a[2] += a2;
+    ri.dr += dr;
+    ri.l[0] += l0; ri.l[1] += l1; ri.l[2] += l2;
+    ri.l[3] += l3; ri.l[4] += l4; ri.l[5] += l5;
+    ri.l[6] += l6; ri.l[7] += l7; ri.l[8] += l8;
+    pw.av += pav;
+    // 3. j's rows
+    for (int k = 0; k < n; ++k) {
+      const int j = jj[k];
+      double f[3] = {bf[0][k], bf[1][k], bf[2][k]};
+      const double u[3] = {bu[0][k], bu[1][k], bu[2][k]};
+      const double g[3] = {bg[0][k], bg[1][k], bg[2][k]};
+      if (AS && (s.astens[i] | s.astens[j])) {
+        // its power on the pair: m (a_i . v_i) m + m (a_j . v_j) m = m^2 (A g) . u
+        double SA[6] = {0, 0, 0, 0, 0, 0};
+        pw.as += m * m * as.add_pair(as.factor(kern.W(br[k])), s.asR + 6 * i, s.asR + 6 * j, g, u, SA);
+        double fa[3];
+        stress_force(m, SA, g, fa);
+        for (int d = 0; d < 3; ++d) {
+          f[d] += fa[d];
+          ri.a[d] += fa[d];
+        }
+      }
+      for (int d = 0; d < 3; ++d) acc[3 * j + d] -= f[d];
+      drho[j] += bdr[k];
+      add_velocity_gradient(L + 9 * j, mi, u, g);
     }
-    double f[3];
-    stress_force(m, S, q.g, f);
-    for (int d = 0; d < 3; ++d) {
-      ri.a[d] += f[d];
-      acc[3 * j + d] -= f[d];
-    }
-    ri.dr += m * ug;
-    drho[j] += m * ug;
-    add_velocity_gradient(ri.l, m * s.inv_rho[j], u, q.g);
-    add_velocity_gradient(L + 9 * j, m * pi.inv_rho, u, q.g);
   }
 }
 
