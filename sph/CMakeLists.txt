@@ -21,8 +21,10 @@ target_link_libraries(sph_bench PRIVATE sph_core)
 # changed the results of a cohesive case in the last bits; and
 # neighbour_search.cpp, whose distance tests came from solver.cpp.
 set_source_files_properties(pair_loop.cpp solver.cpp neighbour_search.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
-# The material pair loop is vectorised across neighbours instead
+# The material and wall pair loops are vectorised across neighbours instead
 # (material_interaction_Bui2008.hpp, `omp simd`): sqrt without errno (a
 # correctly rounded sqrt either way; with errno, a call for negative input
-# is a branch that stops the vectoriser).
-set_property(SOURCE pair_loop.cpp APPEND PROPERTY COMPILE_OPTIONS -fno-math-errno)
+# is a branch that stops the vectoriser), and no trapping math (the project
+# traps no floating-point exception; the same bits, 2 % fewer seconds a step
+# on the paper a = 2.0 column).
+set_property(SOURCE pair_loop.cpp APPEND PROPERTY COMPILE_OPTIONS -fno-math-errno -fno-trapping-math)
