@@ -247,9 +247,8 @@ template <class Kern, bool AV, bool FreeSlip>
                        const ParticleI pi, const int* nb, int count, RatesI& ri, double* wdrho, StagePowers& pw,
                        double& wax, double& way) {
   const double m = s.m;
-  const double xi = pi.x[0], yi = pi.x[1], zi = pi.x[2];  // (loop invariants as scalars: they vectorise)
-  const double vxi = pi.v[0], vyi = pi.v[1], vzi = pi.v[2];
-  const double T0 = pi.T[0], T1 = pi.T[1], T2 = pi.T[2], T3 = pi.T[3], T4 = pi.T[4], T5 = pi.T[5];
+  // array bases as locals (the vectoriser does not take them through the
+  // by-value view)
   const double* const ep = s.ep;
   const double* const ev = s.ev;
   const double* const erho = s.erho;
@@ -264,7 +263,7 @@ template <class Kern, bool AV, bool FreeSlip>
     const int kn = std::min(kPairBlock, count - k0);
     // 1. within the support, padded to whole vectors with copies of the
     // last, whose lanes get F = 0 in pass 2: their terms are exact zeros
-    const int n = within_support(ep, xi, yi, zi, supp2, nb + k0, kn, jj);
+    const int n = within_support(ep, pi.x[0], pi.x[1], pi.x[2], supp2, nb + k0, kn, jj);
     const int n_padded = n == 0 ? 0 : (n + kPairLanes - 1) / kPairLanes * kPairLanes;
     for (int k = n; k < n_padded; ++k) jj[k] = jj[n - 1];
     // 2. the pair terms in SIMD lanes (those of the scalar loop this
@@ -275,11 +274,11 @@ template <class Kern, bool AV, bool FreeSlip>
     for (int k = 0; k < n_padded; ++k) {
       const int j = jj[k];
       const int w = j - nm;
-      const double d0 = xi - ep[3 * j], d1 = yi - ep[3 * j + 1], d2 = zi - ep[3 * j + 2];
+      const double d0 = pi.x[0] - ep[3 * j], d1 = pi.x[1] - ep[3 * j + 1], d2 = pi.x[2] - ep[3 * j + 2];
       const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
       const double F = k < n ? kern.F(std::sqrt(r2)) : 0.0;
       const double g0 = F * d0, g1 = F * d1, g2 = F * d2;
-      double u0 = vxi - ev[3 * j], u1 = vyi - ev[3 * j + 1], u2 = vzi - ev[3 * j + 2];
+      double u0 = pi.v[0] - ev[3 * j], u1 = pi.v[1] - ev[3 * j + 1], u2 = pi.v[2] - ev[3 * j + 2];
       if constexpr (FreeSlip) {
         const double n0 = wn[3 * w], n1 = wn[3 * w + 1], n2 = wn[3 * w + 2];
         const double un = u0 * n0 + u1 * n1 + u2 * n2;
@@ -295,9 +294,9 @@ template <class Kern, bool AV, bool FreeSlip>
         pav += m * m * Pi * ug;
       }
       // force on i: own stress part, wall pressure part, viscosity
-      const double fix = m * ((T0 - Pi) * g0 + T3 * g1 + T4 * g2);
-      const double fiy = m * (T3 * g0 + (T1 - Pi) * g1 + T5 * g2);
-      const double fiz = m * (T4 * g0 + T5 * g1 + (T2 - Pi) * g2);
+      const double fix = m * ((pi.T[0] - Pi) * g0 + pi.T[3] * g1 + pi.T[4] * g2);
+      const double fiy = m * (pi.T[3] * g0 + (pi.T[1] - Pi) * g1 + pi.T[5] * g2);
+      const double fiz = m * (pi.T[4] * g0 + pi.T[5] * g1 + (pi.T[2] - Pi) * g2);
       const double fwx = m * pw_q * g0, fwy = m * pw_q * g1, fwz = m * pw_q * g2;
       a0 += fix + fwx;
       a1 += fiy + fwy;
@@ -308,7 +307,7 @@ template <class Kern, bool AV, bool FreeSlip>
       // the own-stress and viscous parts of the force do work at the wall's
       // (effective) velocity v_i - u (the rest is stress power and viscous
       // dissipation), the wall's pressure part at v_i.
-      pwall += m * ((fix * (vxi - u0) + fiy * (vyi - u1) + fiz * (vzi - u2)) + (fwx * vxi + fwy * vyi + fwz * vzi));
+      pwall += m * ((fix * (pi.v[0] - u0) + fiy * (pi.v[1] - u1) + fiz * (pi.v[2] - u2)) + (fwx * pi.v[0] + fwy * pi.v[1] + fwz * pi.v[2]));
       dr += m * ug;
       bdr[k] = m * ug;
       const double c = m * einv[j];

@@ -163,11 +163,8 @@ template <class Kern, bool AV, bool AS>
                            StagePowers& pw) {
   const double m = s.m;
   const double mi = m * pi.inv_rho;  // m_i / rho_i, the coefficient of j's velocity gradient
-  // loop invariants as scalars, array bases as locals (the vectoriser
-  // takes neither through the by-value structs)
-  const double xi = pi.x[0], yi = pi.x[1], zi = pi.x[2];
-  const double vxi = pi.v[0], vyi = pi.v[1], vzi = pi.v[2];
-  const double T0 = pi.T[0], T1 = pi.T[1], T2 = pi.T[2], T3 = pi.T[3], T4 = pi.T[4], T5 = pi.T[5];
+  // array bases as locals (the vectoriser does not take them through the
+  // by-value view)
   const double* const P = s.P;
   const double* const V = s.V;
   const double* const R = s.R;
@@ -180,7 +177,7 @@ template <class Kern, bool AV, bool AS>
   for (int k0 = 0; k0 < count; k0 += kPairBlock) {
     const int kn = std::min(kPairBlock, count - k0);
     // 1. within the support
-    const int n = within_support(P, xi, yi, zi, supp2, nb + k0, kn, jj);
+    const int n = within_support(P, pi.x[0], pi.x[1], pi.x[2], supp2, nb + k0, kn, jj);
     // padded to whole SIMD vectors with i itself: x_ii = 0 and v_ii = 0
     // give g = 0, u = 0 and Pi = 0, so its terms are exact zeros (no
     // scalar remainder loop); pass 3 takes the n real ones
@@ -194,15 +191,15 @@ template <class Kern, bool AV, bool AS>
 #pragma omp simd simdlen(kPairLanes) reduction(+ : a0, a1, a2, dr, pav, l0, l1, l2, l3, l4, l5, l6, l7, l8)
     for (int k = 0; k < n_padded; ++k) {
       const int j = jj[k];
-      const double d0 = xi - P[3 * j], d1 = yi - P[3 * j + 1], d2 = zi - P[3 * j + 2];
+      const double d0 = pi.x[0] - P[3 * j], d1 = pi.x[1] - P[3 * j + 1], d2 = pi.x[2] - P[3 * j + 2];
       const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
       const double r = std::sqrt(r2);
       const double F = kern.F(r);
       const double g0 = F * d0, g1 = F * d1, g2 = F * d2;
-      const double u0 = vxi - V[3 * j], u1 = vyi - V[3 * j + 1], u2 = vzi - V[3 * j + 2];
+      const double u0 = pi.v[0] - V[3 * j], u1 = pi.v[1] - V[3 * j + 1], u2 = pi.v[2] - V[3 * j + 2];
       const double ug = u0 * g0 + u1 * g1 + u2 * g2;
-      double S0 = T0 + sr2[6 * j], S1 = T1 + sr2[6 * j + 1], S2 = T2 + sr2[6 * j + 2];
-      const double S3 = T3 + sr2[6 * j + 3], S4 = T4 + sr2[6 * j + 4], S5 = T5 + sr2[6 * j + 5];
+      double S0 = pi.T[0] + sr2[6 * j], S1 = pi.T[1] + sr2[6 * j + 1], S2 = pi.T[2] + sr2[6 * j + 2];
+      const double S3 = pi.T[3] + sr2[6 * j + 3], S4 = pi.T[4] + sr2[6 * j + 4], S5 = pi.T[5] + sr2[6 * j + 5];
       if constexpr (AV) {
         const double Pi = av.Pi(u0 * d0 + u1 * d1 + u2 * d2, r2, pi.rho, R[j]);
         S0 -= Pi;
