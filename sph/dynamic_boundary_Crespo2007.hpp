@@ -268,9 +268,9 @@ template <class Kern, bool AV, bool FreeSlip>
     for (int k = n; k < n_padded; ++k) jj[k] = jj[n - 1];
     // 2. the pair terms in SIMD lanes (those of the scalar loop this
     // replaced, in its order; i's sums as lane sums: round-off)
-    double a0 = 0, a1 = 0, a2 = 0, ax = 0, ay = 0, dr = 0, pav = 0, pwall = 0;
+    double a0 = 0, a1 = 0, a2 = 0, dr = 0, pav = 0, pwall = 0;
     double l0 = 0, l1 = 0, l2 = 0, l3 = 0, l4 = 0, l5 = 0, l6 = 0, l7 = 0, l8 = 0;
-#pragma omp simd simdlen(kPairLanes) reduction(+ : a0, a1, a2, ax, ay, dr, pav, pwall, l0, l1, l2, l3, l4, l5, l6, l7, l8)
+#pragma omp simd simdlen(kPairLanes) reduction(+ : a0, a1, a2, dr, pav, pwall, l0, l1, l2, l3, l4, l5, l6, l7, l8)
     for (int k = 0; k < n_padded; ++k) {
       const int j = jj[k];
       const int w = j - nm;
@@ -301,8 +301,6 @@ template <class Kern, bool AV, bool FreeSlip>
       a0 += fix + fwx;
       a1 += fiy + fwy;
       a2 += fiz + fwz;
-      ax += fix + fwx;
-      ay += fiy + fwy;
       // Work of the wall on the material, consistent with the energy budget:
       // the own-stress and viscous parts of the force do work at the wall's
       // (effective) velocity v_i - u (the rest is stress power and viscous
@@ -316,8 +314,8 @@ template <class Kern, bool AV, bool FreeSlip>
       l6 -= c * u2 * g0; l7 -= c * u2 * g1; l8 -= c * u2 * g2;
     }
     ri.a[0] += a0; ri.a[1] += a1; ri.a[2] += a2;
-    wax += ax;
-    way += ay;
+    wax += a0;  // the cylinder's horizontal force on i: all of i's wall-pair force
+    way += a1;
     ri.dr += dr;
     ri.l[0] += l0; ri.l[1] += l1; ri.l[2] += l2;
     ri.l[3] += l3; ri.l[4] += l4; ri.l[5] += l5;
