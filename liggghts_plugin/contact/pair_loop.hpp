@@ -122,6 +122,9 @@ inline void add_forces(const PairLoopView& d, int i, int j, bool owns_j, const C
 
 namespace pair_loop_detail {
 
+// The neighbours of i taken at a time (pair_loop_detail::loop).
+constexpr int kBlock = 64;
+
 // The loop, with the rolling resistance compiled in (Rolling) or out.
 template <bool Rolling, class Tally, class VirialTally>
 void loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, VirialTally& tally_virial) {
@@ -142,47 +145,79 @@ void loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, V
     const int* const jlist = d.firstneigh[i];
     const int jnum = d.numneigh[i];
 
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & d.neighmask;
-      const double delx = xi - x[j][0];
-      const double dely = yi - x[j][1];
-      const double delz = zi - x[j][2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      const double radj = d.radius[j];
-      const double radsum = radi + radj;
-      double* const shear = hist ? &hist[d.stride * jj + d.offset] : nullptr;
-
-      if (rsq >= radsum * radsum) {  // apart: the pair forgets its history
-        if (!d.keep_history && cflags && (cflags[jj] || !d.clear_only_flagged)) {
-          cflags[jj] = 0;
-          for (int q = 0; q < d.size; ++q) shear[q] = 0.0;
+    // i's list in blocks of kBlock neighbours, each in two passes:
+    //   1. which neighbours touch, without a branch (in the packed column
+    //      two in three do, in no order a branch predictor could learn), and
+    //      the history of those that do not cleared;
+    //   2. the touching ones' contacts, in list order.
+    // The same operations on the same values as one pass would do, in the
+    // same order for every force and history: bit-identical.
+    for (int jj0 = 0; jj0 < jnum; jj0 += kBlock) {
+      const int kn = jnum - jj0 < kBlock ? jnum - jj0 : kBlock;
+      int touching[kBlock], apart[kBlock];
+      double bdel[3][kBlock], brsq[kBlock];
+      int nt = 0, na = 0;
+      for (int q = 0; q < kn; ++q) {
+        const int jj = jj0 + q;
+        const int j = jlist[jj] & d.neighmask;
+        const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
+        const double rsq = dx * dx + dy * dy + dz * dz;
+        const double radsum = radi + d.radius[j];
+        const int apart_now = rsq >= radsum * radsum;
+        bdel[0][nt] = dx;
+        bdel[1][nt] = dy;
+        bdel[2][nt] = dz;
+        brsq[nt] = rsq;
+        touching[nt] = jj;
+        apart[na] = jj;
+        nt += 1 - apart_now;
+        na += apart_now;
+      }
+      // apart: the pair forgets its history
+      if (!d.keep_history && cflags) {
+        for (int q = 0; q < na; ++q) {
+          const int jj = apart[q];
+          if (cflags[jj] || !d.clear_only_flagged) {
+            cflags[jj] = 0;
+            double* const shear = &hist[d.stride * jj + d.offset];
+            for (int c = 0; c < d.size; ++c) shear[c] = 0.0;
+          }
         }
-        continue;
       }
-      if (cflags) cflags[jj] = 1;
+      // 2. the contacts
+      for (int q = 0; q < nt; ++q) {
+        const int jj = touching[q];
+        const int j = jlist[jj] & d.neighmask;
+        const double delx = bdel[0][q], dely = bdel[1][q], delz = bdel[2][q];
+        const double rsq = brsq[q];
+        const double radj = d.radius[j];
+        const double radsum = radi + radj;
+        double* const shear = hist ? &hist[d.stride * jj + d.offset] : nullptr;
+        if (cflags) cflags[jj] = 1;
 
-      pl::kinematics(d, i, j, delx, dely, delz, std::sqrt(rsq), radsum, k);
-      double mi, mj;
-      pl::masses(d, i, j, mi, mj);
-      double meff = mi * mj / (mi + mj);
-      if (d.mask[i] & d.freeze_bit) meff = mj;
-      if (d.mask[j] & d.freeze_bit) meff = mi;
-      k.meff = meff;
-      if (rolling && (radi != cached_ri || radj != cached_rj || mi != cached_mi || mj != cached_mj)) {
-        cached_ri = radi, cached_rj = radj, cached_mi = mi, cached_mj = mj;
-        k.rolling = law.rolling.constants(law.normal.kn, radi * radj / radsum, rolling_inertia(mi, radi, mj, radj));
-      }
-      if (meff != cached_meff) {
-        cached_meff = meff;
-        cached_gamma = law.damping.gamma(meff);
-      }
+        pl::kinematics(d, i, j, delx, dely, delz, std::sqrt(rsq), radsum, k);
+        double mi, mj;
+        pl::masses(d, i, j, mi, mj);
+        double meff = mi * mj / (mi + mj);
+        if (d.mask[i] & d.freeze_bit) meff = mj;
+        if (d.mask[j] & d.freeze_bit) meff = mi;
+        k.meff = meff;
+        if (rolling && (radi != cached_ri || radj != cached_rj || mi != cached_mi || mj != cached_mj)) {
+          cached_ri = radi, cached_rj = radj, cached_mi = mi, cached_mj = mj;
+          k.rolling = law.rolling.constants(law.normal.kn, radi * radj / radsum, rolling_inertia(mi, radi, mj, radj));
+        }
+        if (meff != cached_meff) {
+          cached_meff = meff;
+          cached_gamma = law.damping.gamma(meff);
+        }
 
-      // a pair across a process boundary with newton off is computed on both
-      const bool owns_j = d.newton_pair || j < d.nlocal;
-      law.template compute<Tally, Rolling>(k, cached_gamma, shear, d.dt, d.update_history, res, tally,
-                                           owns_j ? 1.0 : 0.5);
-      if (d.apply) pl::add_forces(d, i, j, owns_j, res);
-      if (d.virial) tally_virial(i, j, res.F, delx, dely, delz);
+        // a pair across a process boundary with newton off is computed on both
+        const bool owns_j = d.newton_pair || j < d.nlocal;
+        law.template compute<Tally, Rolling>(k, cached_gamma, shear, d.dt, d.update_history, res, tally,
+                                             owns_j ? 1.0 : 0.5);
+        if (d.apply) pl::add_forces(d, i, j, owns_j, res);
+        if (d.virial) tally_virial(i, j, res.F, delx, dely, delz);
+      }
     }
   }
 }
