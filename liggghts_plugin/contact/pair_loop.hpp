@@ -25,12 +25,13 @@ namespace contact {
 
 // What the loop reads and writes, as the engine holds it.
 struct PairLoopView {
-  // per atom
-  double** x = nullptr;
-  double** v = nullptr;
-  double** f = nullptr;
-  double** omega = nullptr;
-  double** torque = nullptr;
+  // per atom: the vectors as flat blocks, atom i's at [3 i, 3 i + 3) (one
+  // load fewer per access than the engines' row pointers)
+  const double* x = nullptr;
+  const double* v = nullptr;
+  double* f = nullptr;
+  const double* omega = nullptr;
+  double* torque = nullptr;
   const double* radius = nullptr;
   const double* rmass = nullptr;          // per-atom mass; nullptr: mass[type]
   const double* mass = nullptr;           // per type
@@ -72,11 +73,11 @@ inline void kinematics(const PairLoopView& d, int i, int j, double delx, double 
   k.en[1] = dely * rinv;
   k.en[2] = delz * rinv;
   k.deltan = radsum - r;
-  k.vrel[0] = d.v[i][0] - d.v[j][0];
-  k.vrel[1] = d.v[i][1] - d.v[j][1];
-  k.vrel[2] = d.v[i][2] - d.v[j][2];
-  k.omega_i[0] = d.omega[i][0]; k.omega_i[1] = d.omega[i][1]; k.omega_i[2] = d.omega[i][2];
-  k.omega_j[0] = d.omega[j][0]; k.omega_j[1] = d.omega[j][1]; k.omega_j[2] = d.omega[j][2];
+  k.vrel[0] = d.v[3 * i] - d.v[3 * j];
+  k.vrel[1] = d.v[3 * i + 1] - d.v[3 * j + 1];
+  k.vrel[2] = d.v[3 * i + 2] - d.v[3 * j + 2];
+  k.omega_i[0] = d.omega[3 * i]; k.omega_i[1] = d.omega[3 * i + 1]; k.omega_i[2] = d.omega[3 * i + 2];
+  k.omega_j[0] = d.omega[3 * j]; k.omega_j[1] = d.omega[3 * j + 1]; k.omega_j[2] = d.omega[3 * j + 2];
   if (d.lever_contact) {
     k.cri = d.radius[i] - 0.5 * k.deltan;
     k.crj = d.radius[j] - 0.5 * k.deltan;
@@ -99,8 +100,8 @@ inline void masses(const PairLoopView& d, int i, int j, double& mi, double& mj) 
 
 // Force and torque on i, and on j when this process owns its update.
 inline void add_forces(const PairLoopView& d, int i, int j, bool owns_j, const ContactResult& res) {
-  double* const fi = d.f[i];
-  double* const ti = d.torque[i];
+  double* const fi = d.f + 3 * i;
+  double* const ti = d.torque + 3 * i;
   fi[0] += res.F[0];
   fi[1] += res.F[1];
   fi[2] += res.F[2];
@@ -108,8 +109,8 @@ inline void add_forces(const PairLoopView& d, int i, int j, bool owns_j, const C
   ti[1] += res.torque_i[1];
   ti[2] += res.torque_i[2];
   if (!owns_j) return;
-  double* const fj = d.f[j];
-  double* const tj = d.torque[j];
+  double* const fj = d.f + 3 * j;
+  double* const tj = d.torque + 3 * j;
   fj[0] -= res.F[0];
   fj[1] -= res.F[1];
   fj[2] -= res.F[2];
@@ -134,11 +135,11 @@ void loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, V
   ContactResult res;
   constexpr bool rolling = Rolling;
   double cached_ri = -1, cached_rj = -1, cached_mi = -1, cached_mj = -1;  // of k.rolling
-  double** const x = d.x;
+  const double* const x = d.x;
 
   for (int ii = 0; ii < d.inum; ii++) {
     const int i = d.ilist[ii];
-    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
     const double radi = d.radius[i];
     int* const cflags = d.contact_flag ? d.contact_flag[i] : nullptr;
     double* const hist = d.history ? d.history[i] : nullptr;
@@ -160,7 +161,7 @@ void loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, V
       for (int q = 0; q < kn; ++q) {
         const int jj = jj0 + q;
         const int j = jlist[jj] & d.neighmask;
-        const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
+        const double dx = xi - x[3 * j], dy = yi - x[3 * j + 1], dz = zi - x[3 * j + 2];
         const double rsq = dx * dx + dy * dy + dz * dz;
         const double radsum = radi + d.radius[j];
         const int apart_now = rsq >= radsum * radsum;

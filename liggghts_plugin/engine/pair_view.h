@@ -18,11 +18,14 @@ namespace engine {
 inline contact::PairLoopView pair_view(LAMMPS_NS::LAMMPS* lmp, LAMMPS_NS::NeighList* list, int neighmask) {
   contact::PairLoopView d;
   LAMMPS_NS::Atom* atom = lmp->atom;
-  d.x = atom->x;
-  d.v = atom->v;
-  d.f = atom->f;
-  d.omega = atom->omega;
-  d.torque = atom->torque;
+  // the engines allocate a per-atom vector as one block (Memory::create /
+  // grow), with a row pointer per atom: the loop indexes the block
+  auto flat = [](double** a) { return a ? a[0] : nullptr; };
+  d.x = flat(atom->x);
+  d.v = flat(atom->v);
+  d.f = flat(atom->f);
+  d.omega = flat(atom->omega);
+  d.torque = flat(atom->torque);
   d.radius = atom->radius;
   d.rmass = atom->rmass;
   d.mask = atom->mask;
