@@ -218,8 +218,10 @@ struct LinearSpringDashpot {
   // history_size() values (the tangential spring, then the rolling spring).
   // Rolling = false compiles the rolling resistance out (a caller that knows
   // it is off: the loops of the pair and the walls pay nothing for it).
+  // (Always inlined: in the pair loop it is most of the work, and a call
+  // would keep the contact's kinematics and result in memory.)
   template <class Tally, bool Rolling = true>
-  void compute(const ContactKinematics& k, double gamma_n, double* shear, double dt,
+  [[gnu::always_inline]] inline void compute(const ContactKinematics& k, double gamma_n, double* shear, double dt,
                bool update, ContactResult& out, Tally& tally, double weight = 1.0) const {
     const double vn = k.vrel[0] * k.en[0] + k.vrel[1] * k.en[1] + k.vrel[2] * k.en[2];
     double vtr[3];

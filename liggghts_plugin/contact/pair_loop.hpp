@@ -63,6 +63,11 @@ struct PairLoopView {
   bool virial = false;        // call the engine's virial tally
 };
 
+// What a pass saw of its list: neighbours visited and pairs that touched.
+struct PairLoopStats {
+  long neighbours = 0, touching = 0;
+};
+
 namespace pair_loop_detail {
 
 // The kinematics of the touching pair (i, j) at centre distance r.
@@ -123,12 +128,31 @@ inline void add_forces(const PairLoopView& d, int i, int j, bool owns_j, const C
 
 namespace pair_loop_detail {
 
-// The neighbours of i taken at a time (pair_loop_detail::loop).
+// The neighbours of i taken at a time by the split traversal.
 constexpr int kBlock = 64;
 
-// The loop, with the rolling resistance compiled in (Rolling) or out.
-template <bool Rolling, class Tally, class VirialTally>
-void loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, VirialTally& tally_virial) {
+// The loop, with the rolling resistance compiled in (Rolling) or out, and
+// one of two traversals of i's list (Split), which do the same operations
+// on the same values in the same order for every force and history (the
+// choice changes no bit, only the time):
+//   - in one pass (Split = false): each neighbour tested and, if it
+//     touches, its contact computed; a pair apart forgets its history. The
+//     branch on "touches" is predicted well when nearly all neighbours touch
+//     or nearly none do (bench_dem's fcc block: none);
+//   - in blocks of kBlock neighbours, two passes each (Split = true):
+//     1. which neighbours touch, without a branch (their distance vectors
+//        kept for pass 2), and which of those that do not must forget their
+//        history (a contact that has just opened,
+//        rare; with LAMMPS' touch array, which is cleared always, every
+//        one); their histories cleared;
+//     2. the touching ones' contacts, in list order.
+//     In the packed column two neighbours in three touch, in no order a
+//     predictor could learn: 13 % less time in the pair (bench_dem_column).
+// Returns the neighbours and the touching pairs seen, from which
+// pair_loop chooses the next pass's traversal.
+template <bool Rolling, bool Split, class Tally, class VirialTally>
+[[gnu::noinline]] PairLoopStats loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally,
+                   VirialTally& tally_virial) {
   namespace pl = pair_loop_detail;
   double cached_meff = -1, cached_gamma = 0;
   ContactKinematics k;
@@ -136,6 +160,7 @@ void loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, V
   constexpr bool rolling = Rolling;
   double cached_ri = -1, cached_rj = -1, cached_mi = -1, cached_mj = -1;  // of k.rolling
   const double* const x = d.x;
+  PairLoopStats stats;
 
   for (int ii = 0; ii < d.inum; ii++) {
     const int i = d.ilist[ii];
@@ -145,92 +170,126 @@ void loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, V
     double* const hist = d.history ? d.history[i] : nullptr;
     const int* const jlist = d.firstneigh[i];
     const int jnum = d.numneigh[i];
+    stats.neighbours += jnum;
 
-    // i's list in blocks of kBlock neighbours, each in two passes:
-    //   1. which neighbours touch, without a branch (in the packed column
-    //      two in three do, in no order a branch predictor could learn), and
-    //      the history of those that do not cleared;
-    //   2. the touching ones' contacts, in list order.
-    // The same operations on the same values as one pass would do, in the
-    // same order for every force and history: bit-identical.
-    for (int jj0 = 0; jj0 < jnum; jj0 += kBlock) {
-      const int kn = jnum - jj0 < kBlock ? jnum - jj0 : kBlock;
-      int touching[kBlock], apart[kBlock];
-      double bdel[3][kBlock], brsq[kBlock];
-      int nt = 0, na = 0;
-      for (int q = 0; q < kn; ++q) {
-        const int jj = jj0 + q;
+    // the contact of the touching pair (i, j), the jj-th neighbour of i
+    auto contact = [&](int jj, int j, double delx, double dely, double delz, double rsq) __attribute__((always_inline)) {
+      const double radj = d.radius[j];
+      const double radsum = radi + radj;
+      double* const shear = hist ? &hist[d.stride * jj + d.offset] : nullptr;
+      if (cflags) cflags[jj] = 1;
+
+      pl::kinematics(d, i, j, delx, dely, delz, std::sqrt(rsq), radsum, k);
+      double mi, mj;
+      pl::masses(d, i, j, mi, mj);
+      double meff = mi * mj / (mi + mj);
+      if (d.mask[i] & d.freeze_bit) meff = mj;
+      if (d.mask[j] & d.freeze_bit) meff = mi;
+      k.meff = meff;
+      if (rolling && (radi != cached_ri || radj != cached_rj || mi != cached_mi || mj != cached_mj)) {
+        cached_ri = radi, cached_rj = radj, cached_mi = mi, cached_mj = mj;
+        k.rolling = law.rolling.constants(law.normal.kn, radi * radj / radsum, rolling_inertia(mi, radi, mj, radj));
+      }
+      if (meff != cached_meff) {
+        cached_meff = meff;
+        cached_gamma = law.damping.gamma(meff);
+      }
+
+      // a pair across a process boundary with newton off is computed on both
+      const bool owns_j = d.newton_pair || j < d.nlocal;
+      law.template compute<Tally, Rolling>(k, cached_gamma, shear, d.dt, d.update_history, res, tally,
+                                           owns_j ? 1.0 : 0.5);
+      if (d.apply) pl::add_forces(d, i, j, owns_j, res);
+      if (d.virial) tally_virial(i, j, res.F, delx, dely, delz);
+    };
+    // the history of the jj-th neighbour, apart, forgotten
+    auto forget = [&](int jj) __attribute__((always_inline)) {
+      cflags[jj] = 0;
+      double* const shear = &hist[d.stride * jj + d.offset];
+      for (int c = 0; c < d.size; ++c) shear[c] = 0.0;
+    };
+
+    if constexpr (!Split) {
+      for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & d.neighmask;
-        const double dx = xi - x[3 * j], dy = yi - x[3 * j + 1], dz = zi - x[3 * j + 2];
-        const double rsq = dx * dx + dy * dy + dz * dz;
+        const double delx = xi - x[3 * j], dely = yi - x[3 * j + 1], delz = zi - x[3 * j + 2];
+        const double rsq = delx * delx + dely * dely + delz * delz;
         const double radsum = radi + d.radius[j];
-        const int apart_now = rsq >= radsum * radsum;
-        bdel[0][nt] = dx;
-        bdel[1][nt] = dy;
-        bdel[2][nt] = dz;
-        brsq[nt] = rsq;
-        touching[nt] = jj;
-        apart[na] = jj;
-        nt += 1 - apart_now;
-        na += apart_now;
+        if (rsq >= radsum * radsum) {  // apart: the pair forgets its history
+          if (!d.keep_history && cflags && (cflags[jj] || !d.clear_only_flagged)) forget(jj);
+          continue;
+        }
+        ++stats.touching;
+        contact(jj, j, delx, dely, delz, rsq);
       }
-      // apart: the pair forgets its history
-      if (!d.keep_history && cflags) {
-        for (int q = 0; q < na; ++q) {
-          const int jj = apart[q];
-          if (cflags[jj] || !d.clear_only_flagged) {
-            cflags[jj] = 0;
-            double* const shear = &hist[d.stride * jj + d.offset];
-            for (int c = 0; c < d.size; ++c) shear[c] = 0.0;
-          }
+    } else {
+      const int may_clear = !d.keep_history && cflags ? 1 : 0;
+      const int clear_all = d.clear_only_flagged ? 0 : 1;
+      for (int jj0 = 0; jj0 < jnum; jj0 += kBlock) {
+        const int kn = jnum - jj0 < kBlock ? jnum - jj0 : kBlock;
+        int touching[kBlock], forgotten[kBlock];
+        double bdel[3][kBlock], brsq[kBlock];
+        int nt = 0, nf = 0;
+        // 1. which touch; which of the others forget
+        for (int q = 0; q < kn; ++q) {
+          const int jj = jj0 + q;
+          const int j = jlist[jj] & d.neighmask;
+          const double dx = xi - x[3 * j], dy = yi - x[3 * j + 1], dz = zi - x[3 * j + 2];
+          const double rsq = dx * dx + dy * dy + dz * dz;
+          const double radsum = radi + d.radius[j];
+          const int apart = rsq >= radsum * radsum;
+          const int flagged = may_clear ? (cflags[jj] != 0) | clear_all : 0;
+          bdel[0][nt] = dx;
+          bdel[1][nt] = dy;
+          bdel[2][nt] = dz;
+          brsq[nt] = rsq;
+          touching[nt] = jj;
+          forgotten[nf] = jj;
+          nt += 1 - apart;
+          nf += apart & flagged;
         }
-      }
-      // 2. the contacts
-      for (int q = 0; q < nt; ++q) {
-        const int jj = touching[q];
-        const int j = jlist[jj] & d.neighmask;
-        const double delx = bdel[0][q], dely = bdel[1][q], delz = bdel[2][q];
-        const double rsq = brsq[q];
-        const double radj = d.radius[j];
-        const double radsum = radi + radj;
-        double* const shear = hist ? &hist[d.stride * jj + d.offset] : nullptr;
-        if (cflags) cflags[jj] = 1;
-
-        pl::kinematics(d, i, j, delx, dely, delz, std::sqrt(rsq), radsum, k);
-        double mi, mj;
-        pl::masses(d, i, j, mi, mj);
-        double meff = mi * mj / (mi + mj);
-        if (d.mask[i] & d.freeze_bit) meff = mj;
-        if (d.mask[j] & d.freeze_bit) meff = mi;
-        k.meff = meff;
-        if (rolling && (radi != cached_ri || radj != cached_rj || mi != cached_mi || mj != cached_mj)) {
-          cached_ri = radi, cached_rj = radj, cached_mi = mi, cached_mj = mj;
-          k.rolling = law.rolling.constants(law.normal.kn, radi * radj / radsum, rolling_inertia(mi, radi, mj, radj));
+        for (int q = 0; q < nf; ++q) forget(forgotten[q]);
+        stats.touching += nt;
+        // 2. the contacts
+        for (int q = 0; q < nt; ++q) {
+          const int jj = touching[q];
+          contact(jj, jlist[jj] & d.neighmask, bdel[0][q], bdel[1][q], bdel[2][q], brsq[q]);
         }
-        if (meff != cached_meff) {
-          cached_meff = meff;
-          cached_gamma = law.damping.gamma(meff);
-        }
-
-        // a pair across a process boundary with newton off is computed on both
-        const bool owns_j = d.newton_pair || j < d.nlocal;
-        law.template compute<Tally, Rolling>(k, cached_gamma, shear, d.dt, d.update_history, res, tally,
-                                             owns_j ? 1.0 : 0.5);
-        if (d.apply) pl::add_forces(d, i, j, owns_j, res);
-        if (d.virial) tally_virial(i, j, res.F, delx, dely, delz);
       }
     }
   }
+  return stats;
 }
 
 }  // namespace pair_loop_detail
 
+// The traversal for a pass whose list touched as the last one did: split
+// when between kSplitFrom and 1 - kSplitFrom of the neighbours touched (a
+// branch on "touches" mispredicted about as often as the rarer case occurs
+// costs more than the split's two stores per neighbour), one pass
+// otherwise. Measured (2026-12-23, LIGGGHTS): the paper a = 2.0 column, 65 %
+// touching, Pair 5.06 s split against 5.8 s one pass per 1000 steps;
+// bench_dem's fcc block, none touching, 0.24 s one pass against 0.33 s split.
+constexpr double kSplitFrom = 0.15;
+inline bool split_traversal(const PairLoopStats& last) {
+  if (last.neighbours <= 0) return false;
+  const double f = static_cast<double>(last.touching) / static_cast<double>(last.neighbours);
+  return f > kSplitFrom && f < 1.0 - kSplitFrom;
+}
+
 // `tally_virial(i, j, F, delx, dely, delz)` is the engine's ev_tally_xyz.
 // A law without rolling resistance runs the loop that has none compiled in.
+// `last`: the pair style's record of its previous pass (the traversal is
+// chosen from it and it is overwritten with this pass's).
 template <class Tally, class VirialTally>
-void pair_loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, VirialTally&& tally_virial) {
-  if (law.rolling.enabled) pair_loop_detail::loop<true>(d, law, tally, tally_virial);
-  else pair_loop_detail::loop<false>(d, law, tally, tally_virial);
+void pair_loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally, VirialTally&& tally_virial,
+               PairLoopStats& last) {
+  namespace pl = pair_loop_detail;
+  const bool split = split_traversal(last);
+  if (law.rolling.enabled)
+    last = split ? pl::loop<true, true>(d, law, tally, tally_virial) : pl::loop<true, false>(d, law, tally, tally_virial);
+  else
+    last = split ? pl::loop<false, true>(d, law, tally, tally_virial) : pl::loop<false, false>(d, law, tally, tally_virial);
 }
 
 }  // namespace contact

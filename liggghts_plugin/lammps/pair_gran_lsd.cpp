@@ -82,7 +82,7 @@ void PairGranLSD<Tally>::compute(int eflag, int vflag) {
   const int nlocal = d.nlocal, newton_pair = d.newton_pair;
   collapse::contact::pair_loop(d, law_, tally_, [&](int i, int j, const double* F, double dx, double dy, double dz) {
     ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, F[0], F[1], F[2], dx, dy, dz);
-  });
+  }, loop_stats_);
   if (vflag_fdotr) virial_fdotr_compute();
 }
 

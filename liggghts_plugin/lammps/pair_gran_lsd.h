@@ -54,6 +54,7 @@ class PairGranLSD : public PairGranLSDBase {
 
  private:
   Tally tally_;
+  collapse::contact::PairLoopStats loop_stats_;  // the last pass's (contact/pair_loop.hpp)
 };
 
 // Creator for Force::pair_map["gran/lsd"] (and the plugin): picks the

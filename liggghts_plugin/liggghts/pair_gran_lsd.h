@@ -61,6 +61,7 @@ class PairGranLSD : public PairGranLSDBase {
  protected:
   void compute_force(int eflag, int vflag, int addflag) override;
   Tally tally_;
+  collapse::contact::PairLoopStats loop_stats_;  // the last pass's (contact/pair_loop.hpp)
 };
 
 // Creator for the `gran` entry of Force::pair_map: our class for `model lsd`,

@@ -8,6 +8,14 @@ target_link_libraries(test_dem_contact_law PRIVATE GTest::gtest_main)
 target_include_directories(test_dem_contact_law PRIVATE ${PROJECT_SOURCE_DIR}/liggghts_plugin ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(test_dem_contact_law TEST_PREFIX dem.law. PROPERTIES LABELS dem)
 
+# the pair loop's two traversals (contact/pair_loop.hpp), compiled as the
+# styles are (no contraction into FMAs, which could differ between them)
+add_executable(test_dem_pair_traversals test_pair_traversals.cpp)
+target_link_libraries(test_dem_pair_traversals PRIVATE GTest::gtest_main)
+target_include_directories(test_dem_pair_traversals PRIVATE ${PROJECT_SOURCE_DIR}/liggghts_plugin ${PROJECT_SOURCE_DIR})
+target_compile_options(test_dem_pair_traversals PRIVATE -ffp-contract=off -fno-math-errno)
+gtest_discover_tests(test_dem_pair_traversals TEST_PREFIX dem.pair. PROPERTIES LABELS dem)
+
 if(TARGET liggghts-collapse)
   file(GLOB DEM_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
   foreach(t ${DEM_PY_TESTS})
