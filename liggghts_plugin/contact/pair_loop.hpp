@@ -142,12 +142,13 @@ constexpr int kBlock = 64;
 //   - in blocks of kBlock neighbours, two passes each (Split = true):
 //     1. which neighbours touch, without a branch (their distance vectors
 //        kept for pass 2), and which of those that do not must forget their
-//        history (a contact that has just opened,
-//        rare; with LAMMPS' touch array, which is cleared always, every
-//        one); their histories cleared;
+//        history (a contact that has just opened, rare; with LAMMPS' touch
+//        array, which is cleared always, every one); their histories
+//        cleared;
 //     2. the touching ones' contacts, in list order.
-//     In the packed column two neighbours in three touch, in no order a
-//     predictor could learn: 13 % less time in the pair (bench_dem_column).
+//     In the packed column about half the neighbours touch (49 % of the
+//     half list as the paper a = 2.0 column starts to collapse), in no
+//     order a predictor could learn.
 // Returns the neighbours and the touching pairs seen, from which
 // pair_loop chooses the next pass's traversal.
 template <bool Rolling, bool Split, class Tally, class VirialTally>
@@ -267,9 +268,12 @@ template <bool Rolling, bool Split, class Tally, class VirialTally>
 // when between kSplitFrom and 1 - kSplitFrom of the neighbours touched (a
 // branch on "touches" mispredicted about as often as the rarer case occurs
 // costs more than the split's two stores per neighbour), one pass
-// otherwise. Measured (2026-12-23, LIGGGHTS): the paper a = 2.0 column, 65 %
-// touching, Pair 5.06 s split against 5.8 s one pass per 1000 steps;
-// bench_dem's fcc block, none touching, 0.24 s one pass against 0.33 s split.
+// otherwise. Measured (2026-12-23, LIGGGHTS, bench_dem_column and
+// bench_dem): the paper a = 2.0 column, about half touching, Pair 5.0 s a
+// 1000 steps split against 5.8 - 5.9 s in one pass; bench_dem's fcc block,
+// none touching, 0.23 s a 2000 steps in one pass against 0.33 - 0.40 s
+// split. The bound 0.15 is an estimate, not a measured crossover (a list
+// touching as LAMMPS' chute benchmark does, 14 %, runs in one pass).
 constexpr double kSplitFrom = 0.15;
 inline bool split_traversal(const PairLoopStats& last) {
   if (last.neighbours <= 0) return false;
