@@ -17,6 +17,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -187,9 +188,17 @@ struct ExpandingCylinderWalls {
   // A spring out of contact is zero (+0.0 in every value, as the clearing
   // leaves it): written only when it is not, so that the many grains that
   // stay apart cost a read, not a store.
+  // (Tested as the bits of all nh values at once: a spring is +0.0 in every
+  // value exactly when the OR of their bit patterns is zero.)
   static void clear_history(double* sh, int nh) {
-    for (int q = 0; q < nh; ++q)
-      if (sh[q] != 0.0 || std::signbit(sh[q])) sh[q] = 0.0;
+    std::uint64_t any = 0;
+    for (int q = 0; q < nh; ++q) {
+      std::uint64_t b;
+      std::memcpy(&b, &sh[q], sizeof b);
+      any |= b;
+    }
+    if (any != 0)
+      for (int q = 0; q < nh; ++q) sh[q] = 0.0;
   }
 
   template <bool Rolling, class Tally>
