@@ -14,6 +14,10 @@ import numpy as np
 DRIVER = os.path.abspath(os.environ.get("DEM_DRIVER") or os.environ.get("LIGGGHTS_COLLAPSE") or os.path.join(
     os.environ.get("COLLAPSE_BUILD_DIR", "build"), "bin", "liggghts-collapse"))
 LAMMPS = os.path.basename(DRIVER).startswith("lammps")
+# A directory of this test process's own for the data files a test writes
+# (the engine-neutral tests run on both engines at once under `ctest -j`,
+# so a fixed path in /tmp would be written by both).
+TMP = tempfile.mkdtemp(prefix="demtest_data_")
 
 HEADER = """atom_style sphere
 atom_modify map array

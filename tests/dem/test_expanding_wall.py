@@ -64,11 +64,11 @@ for k in range(19):
             if np.hypot(p[0], p[1]) < 4e-3 - 0.6 * d:
                 atoms.append((d, rho) + tuple(p))
                 vel.append(tuple(rng.normal(0, 0.1, 3)) + (0, 0, 0))
-T.write_data("/tmp/demtest_column.data", (-0.02, 0.02, -0.02, 0.02, -0.001, 0.03), atoms, vel)
+T.write_data(f"{T.TMP}/demtest_column.data", (-0.02, 0.02, -0.02, 0.02, -0.001, 0.03), atoms, vel)
 Rc = 4e-3
 nsteps_settle, nsteps_expand = int(0.05 / dt), int(0.1 / dt)
 script = T.HEADER.format(boundary="f f f") + f"""
-read_data /tmp/demtest_column.data
+read_data {T.TMP}/demtest_column.data
 neighbor {0.1 * d} bin
 neigh_modify delay 0
 pair_style gran model lsd kn {kn} kt {kt} e {e} mu {mu}

@@ -10,7 +10,7 @@ import demtest as T
 d, rho, kn, kt, e, mu, tdamp = 1e-3, 2650.0, 1000.0, 800.0, 0.7, 0.4, 0.5
 nx = 6
 atoms, vel, L = T.jiggled_block(nx, d, rho)
-T.write_data("/tmp/demtest_cmp.data", (0, L, 0, L, 0, L), atoms, vel)
+T.write_data(f"{T.TMP}/demtest_cmp.data", (0, L, 0, L, 0, L), atoms, vel)
 m = T.sphere_mass(d, rho)
 meff = m / 2
 gn = T.gamma_n(meff, kn, e)
@@ -32,7 +32,7 @@ FMT = '"%d' + ' %.17g' * 9 + '"'
 
 
 def script(pair):
-    s = T.HEADER.format(boundary="p p p") + f"""read_data /tmp/demtest_cmp.data
+    s = T.HEADER.format(boundary="p p p") + f"""read_data {T.TMP}/demtest_cmp.data
 neighbor {0.1 * d!r} bin
 neigh_modify delay 0
 {pair}

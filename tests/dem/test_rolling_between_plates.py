@@ -43,7 +43,7 @@ factor = 0.95
 meff = 0.5 * m
 dt = T.contact_time(meff, kn, 0.0) / 50
 N, every = 6000, 50  # steps; sampling interval of the plates' power
-T.write_data("/tmp/demtest_plates.data", (-0.01, 0.01, -0.01, 0.01, -0.01, 0.01),
+T.write_data(f"{T.TMP}/demtest_plates.data", (-0.01, 0.01, -0.01, 0.01, -0.01, 0.01),
              [(d, rho, 0.0, 0.0, 0.0), (d, rho, 0.0, 0.0, d - delta), (d, rho, 0.0, 0.0, -(d - delta))],
              [(0, 0, 0, 0, 0, 0), (v, 0, 0, 0, 0, 0), (-v, 0, 0, 0, 0, 0)])
 pair = (f"pair_style gran/lsd kn {kn!r} kt {kt!r} e {e!r} mu {mu!r} tdamp 1.0 lever_arm contact\n" if T.LAMMPS
@@ -55,7 +55,7 @@ def roll(lambda_dt, rolling=None):
     resistance = (f"fix rr grain rotational/resistance {factor!r} dt_ref {dt_ref!r}\n" if not rolling
                   else "variable rr equal f_eb[7]\n")
     law = pair.replace(" tdamp 1.0", f" tdamp 1.0 rolling_friction {rolling!r}") if rolling else pair
-    script = T.HEADER.format(boundary="f f f") + f"""read_data /tmp/demtest_plates.data
+    script = T.HEADER.format(boundary="f f f") + f"""read_data {T.TMP}/demtest_plates.data
 group grain id 1
 group plates id 2 3
 neighbor 0.0002 bin
@@ -107,7 +107,7 @@ mu_r = 0.1
 M_m = mu_r * 0.5 * R * kn * delta
 for speed in (50.0, 100.0):  # the rolling spring reaches its cap after 0.18 rad: 1800 steps at 50 v
     label = f"EPSD, plates at {speed:g} v"
-    T.write_data("/tmp/demtest_plates.data", (-0.01, 0.01, -0.01, 0.01, -0.01, 0.01),
+    T.write_data(f"{T.TMP}/demtest_plates.data", (-0.01, 0.01, -0.01, 0.01, -0.01, 0.01),
                      [(d, rho, 0.0, 0.0, 0.0), (d, rho, 0.0, 0.0, d - delta), (d, rho, 0.0, 0.0, -(d - delta))],
                      [(0, 0, 0, 0, 0, 0), (speed * v, 0, 0, 0, 0, 0), (-speed * v, 0, 0, 0, 0, 0)])
     th = roll(0, rolling=mu_r)

@@ -13,7 +13,7 @@ d, rho, f = 1e-3, 2650.0, 0.95
 w0 = np.array([10.0, -20.0, 30.0])
 m = T.sphere_mass(d, rho)
 I = 0.4 * m * (d / 2) ** 2
-T.write_data("/tmp/demtest_rotres.data", (-0.01, 0.01, -0.01, 0.01, -0.01, 0.01),
+T.write_data(f"{T.TMP}/demtest_rotres.data", (-0.01, 0.01, -0.01, 0.01, -0.01, 0.01),
              [(d, rho, 0.0, 0.0, 0.0)], [(0, 0, 0) + tuple(w0)])
 
 
@@ -23,7 +23,7 @@ def spin(runs, option=""):
     for dt, n in runs:
         body += f"timestep {dt!r}\nthermo {n}\nrun {n}\n"
     script = T.HEADER.format(boundary="f f f") + f"""
-read_data /tmp/demtest_rotres.data
+read_data {T.TMP}/demtest_rotres.data
 neighbor 0.0002 bin
 neigh_modify delay 0
 pair_style gran model lsd kn 1000 kt 800 e 0.75 mu 0.5

@@ -14,10 +14,10 @@ v0 = 0.1
 t_slip = v0 / (3.5 * mu * g)
 nsteps = int(1.5 * t_slip / dt)
 z0 = d / 2 - m * g / kn
-T.write_data("/tmp/demtest_sliding.data", (-0.05, 0.05, -0.01, 0.01, -0.001, 0.01),
+T.write_data(f"{T.TMP}/demtest_sliding.data", (-0.05, 0.05, -0.01, 0.01, -0.001, 0.01),
              [(d, rho, -0.02, 0.0, z0)], [(v0, 0, 0, 0, 0, 0)])
 script = T.HEADER.format(boundary="f f f") + f"""
-read_data /tmp/demtest_sliding.data
+read_data {T.TMP}/demtest_sliding.data
 neighbor 0.0002 bin
 neigh_modify delay 0
 pair_style gran model lsd kn {kn} kt {kt} e {e} mu {mu}
