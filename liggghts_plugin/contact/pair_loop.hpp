@@ -162,6 +162,11 @@ template <bool Rolling, bool Split, class Tally, class VirialTally>
   double cached_ri = -1, cached_rj = -1, cached_mi = -1, cached_mj = -1;  // of k.rolling
   const double* const x = d.x;
   PairLoopStats stats;
+  // which pairs apart forget their history: none when the engine keeps it
+  // or has no flags; else those flagged in contact (LIGGGHTS), or all
+  // (LAMMPS' touch array, clear_only_flagged = false)
+  const int may_clear = !d.keep_history && d.contact_flag ? 1 : 0;
+  const int clear_all = d.clear_only_flagged ? 0 : 1;
 
   for (int ii = 0; ii < d.inum; ii++) {
     const int i = d.ilist[ii];
@@ -203,6 +208,10 @@ template <bool Rolling, bool Split, class Tally, class VirialTally>
       if (d.apply) pl::add_forces(d, i, j, owns_j, res);
       if (d.virial) tally_virial(i, j, res.F, delx, dely, delz);
     };
+    // whether the jj-th neighbour, apart, must forget (0 or 1, no branch)
+    auto must_forget = [&](int jj) __attribute__((always_inline)) {
+      return may_clear ? (cflags[jj] != 0) | clear_all : 0;
+    };
     // the history of the jj-th neighbour, apart, forgotten
     auto forget = [&](int jj) __attribute__((always_inline)) {
       cflags[jj] = 0;
@@ -217,15 +226,13 @@ template <bool Rolling, bool Split, class Tally, class VirialTally>
         const double rsq = delx * delx + dely * dely + delz * delz;
         const double radsum = radi + d.radius[j];
         if (rsq >= radsum * radsum) {  // apart: the pair forgets its history
-          if (!d.keep_history && cflags && (cflags[jj] || !d.clear_only_flagged)) forget(jj);
+          if (must_forget(jj)) forget(jj);
           continue;
         }
         ++stats.touching;
         contact(jj, j, delx, dely, delz, rsq);
       }
     } else {
-      const int may_clear = !d.keep_history && cflags ? 1 : 0;
-      const int clear_all = d.clear_only_flagged ? 0 : 1;
       for (int jj0 = 0; jj0 < jnum; jj0 += kBlock) {
         const int kn = jnum - jj0 < kBlock ? jnum - jj0 : kBlock;
         int touching[kBlock], forgotten[kBlock];
@@ -239,7 +246,7 @@ template <bool Rolling, bool Split, class Tally, class VirialTally>
           const double rsq = dx * dx + dy * dy + dz * dz;
           const double radsum = radi + d.radius[j];
           const int apart = rsq >= radsum * radsum;
-          const int flagged = may_clear ? (cflags[jj] != 0) | clear_all : 0;
+          const int flagged = must_forget(jj);
           bdel[0][nt] = dx;
           bdel[1][nt] = dy;
           bdel[2][nt] = dz;
