@@ -40,10 +40,15 @@ target_link_libraries(collapse_liggghts_styles PUBLIC collapse_contact ${LIGGGHT
 # compiler, so that the loop with the energy tallies and the loop without
 # them compute the same forces to the bit (dem.switches asserts that the
 # tallies change no trajectory; with contraction they differed by 7e-5 m).
+# -fno-math-errno: a square root needs no errno check (every one the styles
+# take is of a sum of squares, >= 0; the values are the same), so that the
+# pair loop's batch of contacts is computed in vector lanes
+# (contact/pair_loop.hpp, contact_lanes; with the check GCC keeps the loop
+# scalar).
 if(COLLAPSE_NATIVE)
   target_compile_options(collapse_liggghts_styles PRIVATE -march=native)
 endif()
-target_compile_options(collapse_liggghts_styles PRIVATE -ffp-contract=off)
+target_compile_options(collapse_liggghts_styles PRIVATE -ffp-contract=off -fno-math-errno)
 
 add_executable(liggghts-collapse driver/driver_main.cpp driver/collapse_run.cpp driver/packing.cpp
   driver/checkpoint.cpp driver/engine.cpp)

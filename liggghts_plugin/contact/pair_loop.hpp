@@ -70,26 +70,31 @@ struct PairLoopStats {
 
 namespace pair_loop_detail {
 
-// The kinematics of the touching pair (i, j) at centre distance r.
-inline void kinematics(const PairLoopView& d, int i, int j, double delx, double dely, double delz, double r,
-                       double radsum, ContactKinematics& k) {
+// The geometry of the touching pair (i, j) from its distance vector and
+// centre distance r: unit normal, overlap, lever arms to the contact point.
+[[gnu::always_inline]] inline void geometry(double delx, double dely, double delz, double r, double radi,
+                                            double radj, bool lever_contact, ContactKinematics& k) {
   const double rinv = 1.0 / r;
   k.en[0] = delx * rinv;
   k.en[1] = dely * rinv;
   k.en[2] = delz * rinv;
-  k.deltan = radsum - r;
-  k.vrel[0] = d.v[3 * i] - d.v[3 * j];
-  k.vrel[1] = d.v[3 * i + 1] - d.v[3 * j + 1];
-  k.vrel[2] = d.v[3 * i + 2] - d.v[3 * j + 2];
-  k.omega_i[0] = d.omega[3 * i]; k.omega_i[1] = d.omega[3 * i + 1]; k.omega_i[2] = d.omega[3 * i + 2];
-  k.omega_j[0] = d.omega[3 * j]; k.omega_j[1] = d.omega[3 * j + 1]; k.omega_j[2] = d.omega[3 * j + 2];
-  if (d.lever_contact) {
-    k.cri = d.radius[i] - 0.5 * k.deltan;
-    k.crj = d.radius[j] - 0.5 * k.deltan;
+  k.deltan = (radi + radj) - r;
+  if (lever_contact) {
+    k.cri = radi - 0.5 * k.deltan;
+    k.crj = radj - 0.5 * k.deltan;
   } else {
-    k.cri = d.radius[i];
-    k.crj = d.radius[j];
+    k.cri = radi;
+    k.crj = radj;
   }
+}
+
+// The grains' velocities, as the contact reads them.
+inline void velocities(const PairLoopView& d, int i, int j, double vrel[3], double omega_i[3], double omega_j[3]) {
+  vrel[0] = d.v[3 * i] - d.v[3 * j];
+  vrel[1] = d.v[3 * i + 1] - d.v[3 * j + 1];
+  vrel[2] = d.v[3 * i + 2] - d.v[3 * j + 2];
+  omega_i[0] = d.omega[3 * i]; omega_i[1] = d.omega[3 * i + 1]; omega_i[2] = d.omega[3 * i + 2];
+  omega_j[0] = d.omega[3 * j]; omega_j[1] = d.omega[3 * j + 1]; omega_j[2] = d.omega[3 * j + 2];
 }
 
 // The grains' masses, the engine's way (per atom or per type, overridden by
@@ -151,6 +156,167 @@ constexpr int kBlock = 64;
 //     order a predictor could learn.
 // Returns the neighbours and the touching pairs seen, from which
 // pair_loop chooses the next pass's traversal.
+// The touching pairs of the split traversal, gathered from the lists in
+// their list order and computed kBatch at a time: their inputs laid out
+// lane by lane (one array per value), so that the law's arithmetic runs in
+// the CPU's vector lanes, several contacts at once (contact_lanes); then
+// the results added to the grains, the histories and the tallies in the
+// same order as one contact at a time would (scatter). A contact reads
+// only positions, velocities and its own history, never a force, so the
+// forces and histories are the same to the bit.
+constexpr int kBatch = 64;
+
+// One contact's tallies, each add kept apart, for the scatter to add to
+// the pass's tally in the law's own order (the same sums to the bit): the
+// law adds to each dissipation at most once a contact, to the elastic
+// energy once a spring (normal, tangential, rolling).
+struct LaneTally {
+  static constexpr bool enabled = true;
+  double friction = 0, damping_normal = 0, damping_tangential = 0, rolling_plastic = 0, rolling_damping = 0;
+  double elastic[3] = {0, 0, 0};
+  int n_elastic = 0;
+  void add_friction(double w, double e) { friction = w * e; }
+  void add_damping_normal(double w, double e) { damping_normal = w * e; }
+  void add_damping_tangential(double w, double e) { damping_tangential = w * e; }
+  void add_elastic(double w, double e) { elastic[n_elastic++] = w * e; }
+  void add_rolling_plastic(double w, double e) { rolling_plastic = w * e; }
+  void add_rolling_damping(double w, double e) { rolling_damping = w * e; }
+};
+
+struct alignas(64) ContactBatch {
+  // the law's inputs, lane by lane
+  double del[3][kBatch], rsq[kBatch], radi[kBatch], radj[kBatch];
+  double vrel[3][kBatch], omega_i[3][kBatch], omega_j[3][kBatch];
+  double gamma[kBatch], weight[kBatch];
+  double kr[kBatch], inv_kr[kBatch], lever[kBatch], cr[kBatch];  // the rolling constants
+  double hist[6][kBatch];                                        // the history, in and out
+  // its results
+  double F[3][kBatch], torque_i[3][kBatch], torque_j[3][kBatch];
+  double t_friction[kBatch], t_damping_normal[kBatch], t_damping_tangential[kBatch];
+  double t_rolling_plastic[kBatch], t_rolling_damping[kBatch], t_elastic[3][kBatch];
+  // where they go
+  int i[kBatch], j[kBatch];
+  bool owns_j[kBatch];
+  double* shear[kBatch];
+  int n = 0;
+};
+
+// The law on the batch's n contacts, lane by lane. The same operations on
+// each contact as compute() does alone (no contraction, no reassociation:
+// -ffp-contract=off, no -ffast-math), its branches taken as selects.
+// (Update and LeverContact as template arguments: GCC 12 vectorises no
+// select on a condition that is the same for every lane.)
+template <bool Rolling, bool Update, bool LeverContact, bool Tallied>
+[[gnu::noinline]] void contact_lanes(const LinearSpringDashpot& law, ContactBatch& b, double dt) {
+  constexpr int nh = Rolling ? 6 : 3;
+  const int n = b.n;
+  // the law's constants in registers, not behind a pointer the batch might
+  // alias; its rolling resistance known to be on when compiled in (the
+  // loop<true, ...> runs only then), so that compute() has no branch on it
+  LinearSpringDashpot lw = law;
+  lw.rolling.enabled = Rolling;
+  for (int q = 0; q < n; ++q) {
+    ContactKinematics k;
+    geometry(b.del[0][q], b.del[1][q], b.del[2][q], std::sqrt(b.rsq[q]), b.radi[q], b.radj[q], LeverContact, k);
+    for (int c = 0; c < 3; ++c) {
+      k.vrel[c] = b.vrel[c][q];
+      k.omega_i[c] = b.omega_i[c][q];
+      k.omega_j[c] = b.omega_j[c][q];
+    }
+    k.meff = 0;  // (the law reads gamma, not m_eff)
+    if constexpr (Rolling) k.rolling = {b.kr[q], b.inv_kr[q], b.lever[q], b.cr[q]};
+    double s[6];
+    for (int c = 0; c < nh; ++c) s[c] = b.hist[c][q];
+    ContactResult res;
+    if constexpr (Tallied) {
+      LaneTally t;
+      lw.template compute<LaneTally, Rolling>(k, b.gamma[q], s, dt, Update, res, t, b.weight[q]);
+      b.t_friction[q] = t.friction;
+      b.t_damping_normal[q] = t.damping_normal;
+      b.t_damping_tangential[q] = t.damping_tangential;
+      b.t_rolling_plastic[q] = t.rolling_plastic;
+      b.t_rolling_damping[q] = t.rolling_damping;
+      for (int c = 0; c < 3; ++c) b.t_elastic[c][q] = t.elastic[c];
+    } else {
+      NoTally t;
+      lw.template compute<NoTally, Rolling>(k, b.gamma[q], s, dt, Update, res, t, b.weight[q]);
+    }
+    for (int c = 0; c < nh; ++c) b.hist[c][q] = s[c];
+    for (int c = 0; c < 3; ++c) {
+      b.F[c][q] = res.F[c];
+      b.torque_i[c][q] = res.torque_i[c];
+      b.torque_j[c][q] = res.torque_j[c];
+    }
+  }
+}
+
+// The batch computed and its results added, in its order; then emptied.
+template <bool Rolling, class Tally, class VirialTally>
+void flush(const PairLoopView& d, const LinearSpringDashpot& law, ContactBatch& b, Tally& tally,
+           VirialTally& tally_virial) {
+  constexpr int nh = Rolling ? 6 : 3;
+  constexpr bool tallied = Tally::enabled;
+  if (d.lever_contact) {
+    if (d.update_history) contact_lanes<Rolling, true, true, tallied>(law, b, d.dt);
+    else contact_lanes<Rolling, false, true, tallied>(law, b, d.dt);
+  } else {
+    if (d.update_history) contact_lanes<Rolling, true, false, tallied>(law, b, d.dt);
+    else contact_lanes<Rolling, false, false, tallied>(law, b, d.dt);
+  }
+  for (int q = 0; q < b.n; ++q) {
+    if (d.update_history)
+      for (int c = 0; c < nh; ++c) b.shear[q][c] = b.hist[c][q];
+    if (d.apply) {
+      ContactResult res;
+      for (int c = 0; c < 3; ++c) {
+        res.F[c] = b.F[c][q];
+        res.torque_i[c] = b.torque_i[c][q];
+        res.torque_j[c] = b.torque_j[c][q];
+      }
+      add_forces(d, b.i[q], b.j[q], b.owns_j[q], res);
+    }
+    if constexpr (tallied) {
+      // each sum in the law's order; a term the law did not add is +0 here
+      tally.damping_normal += b.t_damping_normal[q];
+      tally.elastic += b.t_elastic[0][q];
+      tally.elastic += b.t_elastic[1][q];
+      tally.friction += b.t_friction[q];
+      tally.damping_tangential += b.t_damping_tangential[q];
+      if constexpr (Rolling) {
+        tally.rolling_plastic += b.t_rolling_plastic[q];
+        tally.rolling_damping += b.t_rolling_damping[q];
+        tally.elastic += b.t_elastic[2][q];
+      }
+    }
+    if (d.virial) {
+      const double F[3] = {b.F[0][q], b.F[1][q], b.F[2][q]};
+      tally_virial(b.i[q], b.j[q], F, b.del[0][q], b.del[1][q], b.del[2][q]);
+    }
+  }
+  b.n = 0;
+}
+
+// The loop, with the rolling resistance compiled in (Rolling) or out, and
+// one of two traversals of i's list (Split), which do the same operations
+// on the same values in the same order for every force and history (the
+// choice changes no bit, only the time):
+//   - in one pass (Split = false): each neighbour tested and, if it
+//     touches, its contact computed; a pair apart forgets its history. The
+//     branch on "touches" is predicted well when nearly all neighbours touch
+//     or nearly none do (bench_dem's fcc block: none);
+//   - in blocks of kBlock neighbours, two passes each (Split = true):
+//     1. which neighbours touch, without a branch (their distance vectors
+//        kept for pass 2), and which of those that do not must forget their
+//        history (a contact that has just opened, rare; with LAMMPS' touch
+//        array, which is cleared always, every one); their histories
+//        cleared;
+//     2. the touching ones' inputs gathered into the ContactBatch, which is
+//        computed lane by lane whenever it is full, and at the end.
+//     In the packed column about half the neighbours touch (49 % of the
+//     half list as the paper a = 2.0 column starts to collapse), in no
+//     order a predictor could learn.
+// Returns the neighbours and the touching pairs seen, from which
+// pair_loop chooses the next pass's traversal.
 template <bool Rolling, bool Split, class Tally, class VirialTally>
 [[gnu::noinline]] PairLoopStats loop(const PairLoopView& d, const LinearSpringDashpot& law, Tally& tally,
                    VirialTally& tally_virial) {
@@ -167,6 +333,10 @@ template <bool Rolling, bool Split, class Tally, class VirialTally>
   // (LAMMPS' touch array, clear_only_flagged = false)
   const int may_clear = !d.keep_history && d.contact_flag ? 1 : 0;
   const int clear_all = d.clear_only_flagged ? 0 : 1;
+  // the split traversal's batch (thread_local: one per thread, allocated once)
+  static thread_local ContactBatch batch_store;
+  ContactBatch& batch = batch_store;
+  batch.n = 0;
 
   for (int ii = 0; ii < d.inum; ii++) {
     const int i = d.ilist[ii];
@@ -178,35 +348,81 @@ template <bool Rolling, bool Split, class Tally, class VirialTally>
     const int jnum = d.numneigh[i];
     stats.neighbours += jnum;
 
-    // the contact of the touching pair (i, j), the jj-th neighbour of i
-    auto contact = [&](int jj, int j, double delx, double dely, double delz, double rsq) __attribute__((always_inline)) {
-      const double radj = d.radius[j];
-      const double radsum = radi + radj;
+    // what the law needs of the touching pair (i, j) besides its
+    // kinematics: gamma_n (cached per m_eff), the rolling constants (in
+    // k.rolling, cached per pair of radii and masses), the tally weight;
+    // flags the contact and returns its history
+    auto pair_constants = [&](int jj, int j, double radj, bool& owns_j) __attribute__((always_inline)) {
       double* const shear = hist ? &hist[d.stride * jj + d.offset] : nullptr;
       if (cflags) cflags[jj] = 1;
-
-      pl::kinematics(d, i, j, delx, dely, delz, std::sqrt(rsq), radsum, k);
       double mi, mj;
       pl::masses(d, i, j, mi, mj);
       double meff = mi * mj / (mi + mj);
-      if (d.mask[i] & d.freeze_bit) meff = mj;
-      if (d.mask[j] & d.freeze_bit) meff = mi;
+      if (d.freeze_bit) {  // (no load of the masks when no group is frozen)
+        if (d.mask[i] & d.freeze_bit) meff = mj;
+        if (d.mask[j] & d.freeze_bit) meff = mi;
+      }
       k.meff = meff;
       if (rolling && (radi != cached_ri || radj != cached_rj || mi != cached_mi || mj != cached_mj)) {
         cached_ri = radi, cached_rj = radj, cached_mi = mi, cached_mj = mj;
-        k.rolling = law.rolling.constants(law.normal.kn, radi * radj / radsum, rolling_inertia(mi, radi, mj, radj));
+        k.rolling = law.rolling.constants(law.normal.kn, radi * radj / (radi + radj),
+                                          rolling_inertia(mi, radi, mj, radj));
       }
       if (meff != cached_meff) {
         cached_meff = meff;
         cached_gamma = law.damping.gamma(meff);
       }
-
       // a pair across a process boundary with newton off is computed on both
-      const bool owns_j = d.newton_pair || j < d.nlocal;
+      owns_j = d.newton_pair || j < d.nlocal;
+      return shear;
+    };
+    // the contact of the touching pair (i, j), the jj-th neighbour of i, computed now
+    auto contact = [&](int jj, int j, double delx, double dely, double delz, double rsq) __attribute__((always_inline)) {
+      const double radj = d.radius[j];
+      bool owns_j;
+      double* const shear = pair_constants(jj, j, radj, owns_j);
+      pl::geometry(delx, dely, delz, std::sqrt(rsq), radi, radj, d.lever_contact, k);
+      pl::velocities(d, i, j, k.vrel, k.omega_i, k.omega_j);
       law.template compute<Tally, Rolling>(k, cached_gamma, shear, d.dt, d.update_history, res, tally,
                                            owns_j ? 1.0 : 0.5);
       if (d.apply) pl::add_forces(d, i, j, owns_j, res);
       if (d.virial) tally_virial(i, j, res.F, delx, dely, delz);
+    };
+    // the same contact, gathered into the batch (computed when it is full)
+    auto enqueue = [&](int jj, int j, double delx, double dely, double delz, double rsq) __attribute__((always_inline)) {
+      ContactBatch& b = batch;
+      const int q = b.n;
+      const double radj = d.radius[j];
+      bool owns_j;
+      double* const shear = pair_constants(jj, j, radj, owns_j);
+      b.del[0][q] = delx;
+      b.del[1][q] = dely;
+      b.del[2][q] = delz;
+      b.rsq[q] = rsq;
+      b.radi[q] = radi;
+      b.radj[q] = radj;
+      double vrel[3], omega_i[3], omega_j[3];
+      pl::velocities(d, i, j, vrel, omega_i, omega_j);
+      for (int c = 0; c < 3; ++c) {
+        b.vrel[c][q] = vrel[c];
+        b.omega_i[c][q] = omega_i[c];
+        b.omega_j[c][q] = omega_j[c];
+      }
+      b.gamma[q] = cached_gamma;
+      b.weight[q] = owns_j ? 1.0 : 0.5;
+      if constexpr (Rolling) {
+        b.kr[q] = k.rolling.kr;
+        b.inv_kr[q] = k.rolling.inv_kr;
+        b.lever[q] = k.rolling.lever;
+        b.cr[q] = k.rolling.cr;
+      }
+      constexpr int nh = Rolling ? 6 : 3;
+      for (int c = 0; c < nh; ++c) b.hist[c][q] = shear[c];
+      b.i[q] = i;
+      b.j[q] = j;
+      b.owns_j[q] = owns_j;
+      b.shear[q] = shear;
+      if (++b.n == kBatch) pl::flush<Rolling>(d, law, b, tally, tally_virial);
     };
     // whether the jj-th neighbour, apart, must forget (0 or 1, no branch)
     auto must_forget = [&](int jj) __attribute__((always_inline)) {
@@ -258,13 +474,16 @@ template <bool Rolling, bool Split, class Tally, class VirialTally>
         }
         for (int q = 0; q < nf; ++q) forget(forgotten[q]);
         stats.touching += nt;
-        // 2. the contacts
+        // 2. the contacts, into the batch
         for (int q = 0; q < nt; ++q) {
           const int jj = touching[q];
-          contact(jj, jlist[jj] & d.neighmask, bdel[0][q], bdel[1][q], bdel[2][q], brsq[q]);
+          enqueue(jj, jlist[jj] & d.neighmask, bdel[0][q], bdel[1][q], bdel[2][q], brsq[q]);
         }
       }
     }
+  }
+  if constexpr (Split) {
+    if (batch.n > 0) pl::flush<Rolling>(d, law, batch, tally, tally_virial);
   }
   return stats;
 }

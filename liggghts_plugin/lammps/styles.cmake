@@ -24,5 +24,7 @@ function(collapse_lammps_style_options target scope lammps_src)
   if(COLLAPSE_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
   endif()
-  target_compile_options(${target} PRIVATE -ffp-contract=off)
+  # -fno-math-errno: as for the LIGGGHTS styles (../CMakeLists.txt), the
+  # pair loop's contacts computed in vector lanes
+  target_compile_options(${target} PRIVATE -ffp-contract=off -fno-math-errno)
 endfunction()

@@ -13,7 +13,11 @@ gtest_discover_tests(test_dem_contact_law TEST_PREFIX dem.law. PROPERTIES LABELS
 add_executable(test_dem_pair_traversals test_pair_traversals.cpp)
 target_link_libraries(test_dem_pair_traversals PRIVATE GTest::gtest_main)
 target_include_directories(test_dem_pair_traversals PRIVATE ${PROJECT_SOURCE_DIR}/liggghts_plugin ${PROJECT_SOURCE_DIR})
+# the styles' flags, so that the batch of contacts runs in vector lanes here too
 target_compile_options(test_dem_pair_traversals PRIVATE -ffp-contract=off -fno-math-errno)
+if(COLLAPSE_NATIVE)
+  target_compile_options(test_dem_pair_traversals PRIVATE -march=native)
+endif()
 gtest_discover_tests(test_dem_pair_traversals TEST_PREFIX dem.pair. PROPERTIES LABELS dem)
 
 if(TARGET liggghts-collapse)
