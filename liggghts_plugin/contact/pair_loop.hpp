@@ -136,37 +136,17 @@ namespace pair_loop_detail {
 // The neighbours of i taken at a time by the split traversal.
 constexpr int kBlock = 64;
 
-// The loop, with the rolling resistance compiled in (Rolling) or out, and
-// one of two traversals of i's list (Split), which do the same operations
-// on the same values in the same order for every force and history (the
-// choice changes no bit, only the time):
-//   - in one pass (Split = false): each neighbour tested and, if it
-//     touches, its contact computed; a pair apart forgets its history. The
-//     branch on "touches" is predicted well when nearly all neighbours touch
-//     or nearly none do (bench_dem's fcc block: none);
-//   - in blocks of kBlock neighbours, two passes each (Split = true):
-//     1. which neighbours touch, without a branch (their distance vectors
-//        kept for pass 2), and which of those that do not must forget their
-//        history (a contact that has just opened, rare; with LAMMPS' touch
-//        array, which is cleared always, every one); their histories
-//        cleared;
-//     2. the touching ones' contacts, in list order.
-//     In the packed column about half the neighbours touch (49 % of the
-//     half list as the paper a = 2.0 column starts to collapse), in no
-//     order a predictor could learn.
-// Returns the neighbours and the touching pairs seen, from which
-// pair_loop chooses the next pass's traversal.
 // The touching pairs of the split traversal, gathered from the lists in
 // their list order and computed kBatch at a time: their inputs laid out
 // lane by lane (one array per value), so that the law's arithmetic runs in
 // the CPU's vector lanes, several contacts at once (contact_lanes); then
 // the results added to the grains, the histories and the tallies in the
-// same order as one contact at a time would (scatter). A contact reads
+// same order as one contact at a time would (flush). A contact reads
 // only positions, velocities and its own history, never a force, so the
 // forces and histories are the same to the bit.
 constexpr int kBatch = 64;
 
-// One contact's tallies, each add kept apart, for the scatter to add to
+// One contact's tallies, each add kept apart, for flush to add to
 // the pass's tally in the law's own order (the same sums to the bit): the
 // law adds to each dissipation at most once a contact, to the elastic
 // energy once a spring (normal, tangential, rolling).
