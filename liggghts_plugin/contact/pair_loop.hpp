@@ -53,7 +53,8 @@ struct PairLoopView {
   double* const* history = nullptr;
   int stride = 0, offset = 0, size = 0;
   // a pair out of contact: clear its history (and flag) only when its flag
-  // was set (LIGGGHTS' fix contacthistory), or always (LAMMPS' touch array)
+  // was set (both engines' pairs: a flag of 0 means a zero history), or
+  // always (what LAMMPS' own granular pairs do with their touch array)
   bool clear_only_flagged = false;
   bool keep_history = false;  // LIGGGHTS' option: a pair out of contact keeps its history
   bool lever_contact = true;  // lever arm r - delta/2 (else r)
@@ -285,11 +286,10 @@ void flush(const PairLoopView& d, const LinearSpringDashpot& law, ContactBatch& 
 //     branch on "touches" is predicted well when nearly all neighbours touch
 //     or nearly none do (bench_dem's fcc block: none);
 //   - in blocks of kBlock neighbours, two passes each (Split = true):
-//     1. which neighbours touch, without a branch (their distance vectors
-//        kept for pass 2), and which of those that do not must forget their
-//        history (a contact that has just opened, rare; with LAMMPS' touch
-//        array, which is cleared always, every one); their histories
-//        cleared;
+//     1. which neighbours touch, without a branch (their distances kept
+//        for pass 2), and which of those that do not must forget their
+//        history (a contact that has just opened, rare; with
+//        clear_only_flagged = false, every one); their histories cleared;
 //     2. the touching ones' inputs gathered into the ContactBatch, which is
 //        computed lane by lane whenever it is full, and at the end.
 //     In the packed column about half the neighbours touch (49 % of the
@@ -309,8 +309,8 @@ template <bool Rolling, bool Split, class Tally, class VirialTally>
   const double* const x = d.x;
   PairLoopStats stats;
   // which pairs apart forget their history: none when the engine keeps it
-  // or has no flags; else those flagged in contact (LIGGGHTS), or all
-  // (LAMMPS' touch array, clear_only_flagged = false)
+  // or has no flags; else those flagged in contact, or all
+  // (clear_only_flagged = false)
   const int may_clear = !d.keep_history && d.contact_flag ? 1 : 0;
   const int clear_all = d.clear_only_flagged ? 0 : 1;
   // the split traversal's batch (thread_local: one per thread, allocated once)
