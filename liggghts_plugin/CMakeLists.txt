@@ -44,11 +44,14 @@ target_link_libraries(collapse_liggghts_styles PUBLIC collapse_contact ${LIGGGHT
 # take is of a sum of squares, >= 0; the values are the same), so that the
 # pair loop's batch of contacts is computed in vector lanes
 # (contact/pair_loop.hpp, contact_lanes; with the check GCC keeps the loop
-# scalar).
+# scalar). -fno-trapping-math: the project traps no floating-point
+# exception, so the law's branches may be computed on both sides and
+# selected; without AVX-512's masks (AVX2, SSE2) GCC vectorises the batch
+# only so (the same values).
 if(COLLAPSE_NATIVE)
   target_compile_options(collapse_liggghts_styles PRIVATE -march=native)
 endif()
-target_compile_options(collapse_liggghts_styles PRIVATE -ffp-contract=off -fno-math-errno)
+target_compile_options(collapse_liggghts_styles PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)
 
 add_executable(liggghts-collapse driver/driver_main.cpp driver/collapse_run.cpp driver/packing.cpp
   driver/checkpoint.cpp driver/engine.cpp)

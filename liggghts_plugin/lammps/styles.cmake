@@ -24,7 +24,7 @@ function(collapse_lammps_style_options target scope lammps_src)
   if(COLLAPSE_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
   endif()
-  # -fno-math-errno: as for the LIGGGHTS styles (../CMakeLists.txt), the
-  # pair loop's contacts computed in vector lanes
-  target_compile_options(${target} PRIVATE -ffp-contract=off -fno-math-errno)
+  # -fno-math-errno -fno-trapping-math: as for the LIGGGHTS styles
+  # (../CMakeLists.txt), the pair loop's contacts computed in vector lanes
+  target_compile_options(${target} PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)
 endfunction()

@@ -14,7 +14,7 @@ add_executable(test_dem_pair_traversals test_pair_traversals.cpp)
 target_link_libraries(test_dem_pair_traversals PRIVATE GTest::gtest_main)
 target_include_directories(test_dem_pair_traversals PRIVATE ${PROJECT_SOURCE_DIR}/liggghts_plugin ${PROJECT_SOURCE_DIR})
 # the styles' flags, so that the batch of contacts runs in vector lanes here too
-target_compile_options(test_dem_pair_traversals PRIVATE -ffp-contract=off -fno-math-errno)
+target_compile_options(test_dem_pair_traversals PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)
 if(COLLAPSE_NATIVE)
   target_compile_options(test_dem_pair_traversals PRIVATE -march=native)
 endif()
