@@ -167,7 +167,7 @@ struct ContactKinematics {
   double omega_i[3];
   double omega_j[3]; // zero for walls
   double cri, crj;   // lever arms from the centres to the contact point (crj = 0: wall)
-  double meff;
+  // (m_eff is not here: the law takes gamma_n, which callers cache per m_eff)
   // read by the rolling resistance only (RollingResistanceEPSD, when
   // enabled): its constants of this pair of grains, from R* = r_i r_j /
   // (r_i + r_j) (a wall: r_i) and I_r (rolling_inertia, rolling_inertia_wall)

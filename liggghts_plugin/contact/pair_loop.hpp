@@ -204,7 +204,6 @@ template <bool Rolling, bool Update, bool LeverContact, bool Tallied>
       k.omega_i[c] = b.omega_i[c][q];
       k.omega_j[c] = b.omega_j[c][q];
     }
-    k.meff = 0;  // (the law reads gamma, not m_eff)
     if constexpr (Rolling) k.rolling = {b.kr[q], b.inv_kr[q], b.lever[q], b.cr[q]};
     double s[6];
     for (int c = 0; c < nh; ++c) s[c] = b.hist[c][q];
@@ -342,7 +341,6 @@ template <bool Rolling, bool Split, class Tally, class VirialTally>
         if (d.mask[i] & d.freeze_bit) meff = mj;
         if (d.mask[j] & d.freeze_bit) meff = mi;
       }
-      k.meff = meff;
       if (rolling && (radi != cached_ri || radj != cached_rj || mi != cached_mi || mj != cached_mj)) {
         cached_ri = radi, cached_rj = radj, cached_mi = mi, cached_mj = mj;
         k.rolling = law.rolling.constants(law.normal.kn, radi * radj / (radi + radj),

@@ -238,7 +238,6 @@ struct ExpandingCylinderWalls {
 
       const double m = p.rmass[i];
       if (m != cached_m) { cached_m = m; gamma = law.damping.gamma(m); }
-      k.meff = m;
       if (Rolling && (m != cached_m_rolling || ri != cached_r)) {
         cached_m_rolling = m;
         cached_r = ri;  // a wall: R* = r_i

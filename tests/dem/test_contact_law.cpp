@@ -11,13 +11,12 @@ using namespace collapse::contact;
 
 namespace {
 
-ContactKinematics normal_contact(double deltan, double vn, double meff) {
+ContactKinematics normal_contact(double deltan, double vn) {
   ContactKinematics k{};
   k.en[0] = 0; k.en[1] = 0; k.en[2] = 1;
   k.deltan = deltan;
   k.vrel[2] = vn;
   k.cri = 5e-4; k.crj = 5e-4;
-  k.meff = meff;
   return k;
 }
 
@@ -41,7 +40,7 @@ void head_on(double e, double kn, double meff, double& e_out, double& tc_out, do
     x += dt * v;
     if (x < 0) {
       if (t_in < 0) t_in = t;
-      law.compute(normal_contact(-x, v, meff), g, shear, dt, true, r, tally);
+      law.compute(normal_contact(-x, v), g, shear, dt, true, r, tally);
       f = r.F[2];
     } else {
       if (t_in >= 0) { tc_out = t - t_in; break; }
@@ -83,7 +82,7 @@ TEST(ContactLaw, RestitutionDurationAndDampingTally) {
 TEST(ContactLaw, CoulombCapAndFrictionTally) {
   LinearSpringDashpot law;
   law.set(1000, 800, 0.75, 0.4, 0.0);
-  ContactKinematics k = normal_contact(1e-5, 0.0, 1e-6);  // Fn = 1e-2
+  ContactKinematics k = normal_contact(1e-5, 0.0);  // Fn = 1e-2
   k.vrel[0] = 0.01;  // steady sliding along x
   k.cri = k.crj = 0;
   double shear[3] = {0, 0, 0};
@@ -104,7 +103,8 @@ TEST(ContactLaw, CoulombCapAndFrictionTally) {
 TEST(ContactLaw, NoTallyGivesSameForces) {
   LinearSpringDashpot law;
   law.set(1000, 800, 0.7, 0.3, 0.5);
-  ContactKinematics k = normal_contact(2e-6, -0.03, 1e-6);
+  ContactKinematics k = normal_contact(2e-6, -0.03);
+  const double meff = 1e-6;
   k.vrel[0] = 0.02; k.vrel[1] = -0.01;
   k.omega_i[0] = 3; k.omega_j[1] = -2;
   double s1[3] = {1e-7, 0, 0}, s2[3] = {1e-7, 0, 0};
@@ -112,8 +112,8 @@ TEST(ContactLaw, NoTallyGivesSameForces) {
   NoTally t2;
   ContactResult r1, r2;
   for (int s = 0; s < 50; ++s) {
-    law.compute(k, law.damping.gamma(k.meff), s1, 1e-6, true, r1, t1);
-    law.compute(k, law.damping.gamma(k.meff), s2, 1e-6, true, r2, t2);
+    law.compute(k, law.damping.gamma(meff), s1, 1e-6, true, r1, t1);
+    law.compute(k, law.damping.gamma(meff), s2, 1e-6, true, r2, t2);
     for (int q = 0; q < 3; ++q) {
       ASSERT_EQ(r1.F[q], r2.F[q]);
       ASSERT_EQ(r1.torque_i[q], r2.torque_i[q]);
