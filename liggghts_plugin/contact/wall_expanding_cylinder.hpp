@@ -22,6 +22,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "common/formulas.hpp"
 #include "contact/linear_spring_dashpot.hpp"
@@ -147,6 +148,15 @@ struct ParticleArrays {
   double** shear;             // history_per_particle(): the cylinder's contact, then the base's
 };
 
+// The grains near a wall, listed by a record pass (see
+// ExpandingCylinderWalls::contacts) for the steps until the next
+// neighbour-list build.
+struct NearWallGrains {
+  enum class Pass { all, record, listed };
+  double margin = 0;        // a grain is listed when its gap to a wall is below this
+  std::vector<int> grains;  // local indices, increasing
+};
+
 struct ExpandingCylinderWalls {
   WallOptions opt;
   LinearSpringDashpot law;
@@ -170,8 +180,43 @@ struct ExpandingCylinderWalls {
   template <class Tally>
   void contacts(const ParticleArrays& p, double R, double uw, double dt, bool update,
                 Tally& tally, WallStepSums& s, double& work) const {
-    if (law.rolling.enabled) contacts_pass<true>(p, R, uw, dt, update, tally, s, work);
-    else contacts_pass<false>(p, R, uw, dt, update, tally, s, work);
+    NearWallGrains none;
+    contacts(p, R, uw, dt, update, tally, s, work, none, NearWallGrains::Pass::all);
+  }
+
+  // The same pass with a list of the grains near a wall (the issue's "the
+  // wall's work only on grains near it"):
+  // - Pass::record visits every grain, as the pass above, and lists those
+  //   that could touch a wall before the engine next rebuilds its neighbour
+  //   lists: a grain whose gap to the cylinder or to the base is below
+  //   near.margin (the skin; the cylinder's z range is ignored, which only
+  //   lists more). Called on the steps the engine has just rebuilt them.
+  // - Pass::listed visits the listed grains only, in the same order.
+  // Why a listed pass gives the full pass's results to the bit: between two
+  // builds, with the engines' rule (neigh_modify every 1 delay 0 check yes)
+  // no grain moves more than half the skin; the cylinder only opens (rate
+  // >= 0, no radius variable) and the base is at rest. A grain not listed
+  // was apart from both walls by more than the skin at the build, so it is
+  // apart by more than half the skin at every step until the next one; the
+  // record pass left its springs zero, and nothing else writes them. The
+  // full pass would give it no force, no tally and no store, and the
+  // listed grains are visited in the full pass's order, so every sum is
+  // added in the same order. The caller decides when the conditions hold
+  // (the engine adapters: fix_wall_expanding_cylinder.cpp).
+  template <class Tally>
+  void contacts(const ParticleArrays& p, double R, double uw, double dt, bool update,
+                Tally& tally, WallStepSums& s, double& work, NearWallGrains& near,
+                NearWallGrains::Pass pass) const {
+    using P = NearWallGrains::Pass;
+    if (law.rolling.enabled) {
+      if (pass == P::all) contacts_pass<true, P::all>(p, R, uw, dt, update, tally, s, work, near);
+      else if (pass == P::record) contacts_pass<true, P::record>(p, R, uw, dt, update, tally, s, work, near);
+      else contacts_pass<true, P::listed>(p, R, uw, dt, update, tally, s, work, near);
+    } else {
+      if (pass == P::all) contacts_pass<false, P::all>(p, R, uw, dt, update, tally, s, work, near);
+      else if (pass == P::record) contacts_pass<false, P::record>(p, R, uw, dt, update, tally, s, work, near);
+      else contacts_pass<false, P::listed>(p, R, uw, dt, update, tally, s, work, near);
+    }
   }
 
  private:
@@ -201,9 +246,19 @@ struct ExpandingCylinderWalls {
       for (int q = 0; q < nh; ++q) sh[q] = 0.0;
   }
 
-  template <bool Rolling, class Tally>
+  // Is the grain at squared axis distance r2 and height z, of radius ri,
+  // within `margin` of a wall? (Conservative: the cylinder's z range is
+  // not looked at, and the squares' test has the 1e-9 slack of
+  // surely_inside.)
+  bool near_a_wall(double r2, double z, double R, double ri, double margin) const {
+    if (opt.cylinder && !surely_inside(r2, R, ri + margin)) return true;
+    return opt.base && opt.z0 + ri - z > -margin;
+  }
+
+  template <bool Rolling, NearWallGrains::Pass Mode, class Tally>
   void contacts_pass(const ParticleArrays& p, double R, double uw, double dt, bool update,
-                     Tally& tally, WallStepSums& s, double& work) const {
+                     Tally& tally, WallStepSums& s, double& work, NearWallGrains& near) const {
+    using P = NearWallGrains::Pass;
     double cached_m = -1, gamma = 0, cached_m_rolling = -1;
     ContactKinematics k;
     ContactResult res;
@@ -211,10 +266,17 @@ struct ExpandingCylinderWalls {
     k.crj = 0;
     double cached_r = -1;
     const int nh = law.history_size();
-    for (int i = 0; i < p.n; i++) {
+    if (Mode == P::record) near.grains.clear();
+    const int n = Mode == P::listed ? static_cast<int>(near.grains.size()) : p.n;
+    for (int q = 0; q < n; q++) {
+      const int i = Mode == P::listed ? near.grains[q] : q;
       if (!(p.mask[i] & p.groupbit)) continue;
       const double ri = p.radius[i];
       double* xi = p.x[i];
+      if (Mode == P::record) {
+        const double ddx = xi[0] - opt.cx, ddy = xi[1] - opt.cy;
+        if (near_a_wall(ddx * ddx + ddy * ddy, xi[2], R, ri, near.margin)) near.grains.push_back(i);
+      }
       // which walls this grain touches
       double rp = 0, delta_c = 0, delta_b = 0, dx = 0, dy = 0;
       bool on_cylinder = false, on_base = false;

@@ -14,6 +14,7 @@
 #include "error.h"
 #include "input.h"
 #include "memory.h"
+#include "neighbor.h"
 #include "update.h"
 #include "variable.h"
 
@@ -87,12 +88,34 @@ void FixWallExpandingCylinder::apply(bool update_history) {
   const collapse::contact::ParticleArrays p{atom->nlocal, atom->x, atom->v, atom->omega,
                                             atom->f, atom->torque, atom->radius, atom->rmass,
                                             atom->mask, groupbit, shear_};
+  const Pass pass = near_wall_pass(update_history);
   if (walls_.opt.tallies) {
-    walls_.contacts(p, radius_, wall_speed_, dt, update_history, tally_, sums_, work_);
+    walls_.contacts(p, radius_, wall_speed_, dt, update_history, tally_, sums_, work_, near_, pass);
   } else {
     collapse::contact::NoTally none;
-    walls_.contacts(p, radius_, wall_speed_, dt, update_history, none, sums_, work_);
+    walls_.contacts(p, radius_, wall_speed_, dt, update_history, none, sums_, work_, near_, pass);
   }
+}
+
+// The wall visits only the grains near it (ExpandingCylinderWalls::contacts)
+// when the engine's neighbour rule bounds every grain's motion between two
+// builds by half the skin (every step checked, no delay, the distance
+// check on) and the cylinder does not close in (a fixed rate >= 0). The
+// list is made anew whenever the engine has rebuilt its neighbour lists
+// (the steps on which grains may also have been sorted, exchanged,
+// inserted or deleted), and on every setup pass.
+FixWallExpandingCylinder::Pass FixWallExpandingCylinder::near_wall_pass(bool update_history) {
+  const collapse::contact::WallOptions& o = walls_.opt;
+  const bool bounded_motion = neighbor->every == 1 && neighbor->delay == 0 &&
+                              neighbor->dist_check == 1 && neighbor->skin > 0;
+  const bool opening = !o.cylinder || (o.radius_variable.empty() && o.rate >= 0);
+  if (!bounded_motion || !opening) return Pass::all;
+  if (update_history && neighbor->lastcall == near_built_ && atom->nlocal == near_nlocal_)
+    return Pass::listed;
+  near_built_ = neighbor->lastcall;
+  near_nlocal_ = atom->nlocal;
+  near_.margin = neighbor->skin;
+  return Pass::record;
 }
 
 collapse::contact::StyleTallies FixWallExpandingCylinder::local_tallies() const {

@@ -65,7 +65,9 @@ class FixWallExpandingCylinder : public Fix {
   collapse::contact::StyleTallies local_tallies() const;
 
  private:
+  using Pass = collapse::contact::NearWallGrains::Pass;
   void apply(bool update);
+  Pass near_wall_pass(bool update);
   double current_radius(double t) const;
 
   collapse::contact::ExpandingCylinderWalls walls_;
@@ -80,6 +82,9 @@ class FixWallExpandingCylinder : public Fix {
 
   double** shear_ = nullptr;  // per atom: the cylinder contact's history, then the base's
   int nhist_ = 6;              // values per atom (walls_.history_per_particle())
+  collapse::contact::NearWallGrains near_;  // the grains near a wall, since near_built_
+  bigint near_built_ = -1;                  // the engine's neighbour build they were listed at
+  int near_nlocal_ = -1;
   double reduced_[9];
   bigint reduced_step_ = -1;
 };

@@ -20,6 +20,14 @@ if(COLLAPSE_NATIVE)
 endif()
 gtest_discover_tests(test_dem_pair_traversals TEST_PREFIX dem.pair. PROPERTIES LABELS dem)
 
+# the expanding wall's list of the grains near it (NearWallGrains), compiled
+# as the styles are
+add_executable(test_dem_wall_near_grains test_wall_near_grains.cpp)
+target_link_libraries(test_dem_wall_near_grains PRIVATE GTest::gtest_main)
+target_include_directories(test_dem_wall_near_grains PRIVATE ${PROJECT_SOURCE_DIR}/liggghts_plugin ${PROJECT_SOURCE_DIR})
+target_compile_options(test_dem_wall_near_grains PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)
+gtest_discover_tests(test_dem_wall_near_grains TEST_PREFIX dem.wall. PROPERTIES LABELS dem)
+
 if(TARGET liggghts-collapse)
   file(GLOB DEM_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
   foreach(t ${DEM_PY_TESTS})
