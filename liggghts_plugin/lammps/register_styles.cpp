@@ -4,7 +4,7 @@
 // Modify::fix_map of LAMMPS 29 Sep 2021:
 //   pair  gran/lsd
 //   fix   rotational/resistance, wall/expanding_cylinder, wall/base_plane,
-//         energy/budget
+//         energy/budget, nve/sphere/lanes
 #include "../driver/register_styles.h"
 
 #include "force.h"

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fix_energy_budget.h"
+#include "fix_nve_sphere_lanes.h"
 #include "fix_rotational_resistance.h"
 #include "fix_wall_expanding_cylinder.h"
 #include "pair_gran_lsd.h"
@@ -38,6 +39,8 @@ inline const std::vector<LammpsStyle>& lammps_styles() {
        &lammps_fix_creator<FixWallExpandingCylinder>},
       {"energy/budget", "every term of the DEM energy budget", nullptr,
        &lammps_fix_creator<FixEnergyBudget>},
+      {"nve/sphere/lanes", "nve/sphere for 3-d spheres in vector lanes (the same bits)", nullptr,
+       &lammps_fix_creator<FixNVESphereLanes>},
   };
   return styles;
 }

@@ -7,7 +7,8 @@ set(COLLAPSE_LAMMPS_STYLE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/pair_gran_lsd.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../engine/fix_rotational_resistance.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../engine/fix_wall_expanding_cylinder.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/../engine/fix_energy_budget.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/../engine/fix_energy_budget.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../engine/fix_nve_sphere_lanes.cpp)
 
 # How the styles are compiled: the fixes of ../engine/ for LAMMPS
 # (../engine/engine_api.h), the law's headers of ../contact/ and ../../common/,

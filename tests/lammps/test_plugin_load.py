@@ -51,7 +51,8 @@ LAMMPS_TREE = os.environ.get("COLLAPSE_LAMMPS_SOURCE") or os.path.join(SRC, "thi
 MIN_THERMO = 20
 sys.path.insert(0, os.path.join(SRC, "scripts"))
 from collapse.driver_log import driver_runs, driver_variables  # noqa: E402
-STYLES = {"gran/lsd", "rotational/resistance", "wall/expanding_cylinder", "wall/base_plane", "energy/budget"}
+STYLES = {"gran/lsd", "rotational/resistance", "wall/expanding_cylinder", "wall/base_plane", "energy/budget",
+          "nve/sphere/lanes"}
 
 
 def run(cmd, cwd):

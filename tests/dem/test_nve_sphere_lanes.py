@@ -1,0 +1,75 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""fix nve/sphere/lanes is the engine's fix nve/sphere for 3-d spheres,
+written to run in vector lanes: the same operations in the same order, so
+the same trajectory to the bit. 216 spheres of three sizes and two densities on a loose lattice, given
+pseudo-random velocities, collide under gravity (friction gives them spins) in a
+periodic box; 20 of them are outside the integrated group and must not
+move. (Three masses and radii: with one, a wrong rounding of dtf / m or
+of the rotational factor could be right by chance for that one value.)
+Both runs print, every 100 steps to 17 digits, the kinetic and
+rotational energies, the centre of mass and its velocity, and single
+atoms' coordinates: every value of every row must be equal, and the
+integrated atoms must have moved. Engine-neutral (run on LAMMPS too,
+tests/lammps)."""
+import numpy as np
+import demtest as T
+
+d, rho, kn, kt, e, mu = 1e-3, 2650.0, 1000.0, 800.0, 0.75, 0.445
+m = T.sphere_mass(d, rho)
+dt = T.contact_time(m / 2, kn, T.gamma_n(m / 2, kn, e)) / 50
+pair = (f"pair_style gran/lsd kn {kn} kt {kt} e {e} mu {mu}\n" if T.LAMMPS else
+        f"pair_style gran model lsd kn {kn} kt {kt} e {e} mu {mu}\n")
+
+
+def run(integrator):
+    script = T.HEADER.format(boundary="p p p") + f"""
+region box block 0 0.0066 0 0.0066 0 0.0066
+create_box 3 box
+lattice sc 0.0011
+create_atoms 1 region box
+set group all type/fraction 2 0.35 1234
+set group all type/fraction 3 0.35 5678
+set type 1 diameter {d} density {rho}
+set type 2 diameter {0.9 * d} density {rho}
+set type 3 diameter {1.08 * d} density {0.8 * rho}
+variable ux atom 0.3*sin(7919*x+104729*y*z+1)
+variable uy atom 0.3*sin(6007*y+95071*x*z+2)
+variable uz atom 0.3*sin(5009*z+87011*x*y+3)
+velocity all set v_ux v_uy v_uz
+neighbor 2e-4 bin
+neigh_modify delay 0
+{pair}pair_coeff * *
+timestep {dt!r}
+group frozen id <> 1 20
+group moving subtract all frozen
+fix grav all gravity 9.81 vector 0 0 -1
+fix integr moving {integrator}
+compute erot all erotate/sphere
+variable xc equal xcm(all,x)
+variable zc equal xcm(all,z)
+variable vc equal vcm(all,z)
+variable x3 equal x[3]
+variable z3 equal z[3]
+variable x50 equal x[50]
+variable vz50 equal vz[50]
+thermo_style custom step ke c_erot v_xc v_zc v_vc v_x3 v_z3 v_x50 v_vz50
+thermo_modify format float %.17g
+thermo 100
+run 2000
+"""
+    return T.run(script)[1]
+
+
+stock = run("nve/sphere")
+lanes = run("nve/sphere/lanes")
+fails = []
+cols = ["KinEng", "c_erot", "v_xc", "v_zc", "v_vc", "v_x3", "v_z3", "v_x50", "v_vz50"]
+for c in cols:
+    a, b = np.asarray(stock[c]), np.asarray(lanes[c])
+    T.check("rows of " + c, float(len(b)), float(len(a)), 0.0, fails)
+    T.check_le("max |nve/sphere/lanes - nve/sphere| of " + c,
+               float(np.max(np.abs(a - b))) if len(a) == len(b) else 1.0, 0.0, fails)
+T.check_le("frozen atom 3 moved (x)", float(np.ptp(lanes["v_x3"])) + float(np.ptp(lanes["v_z3"])), 0.0, fails)
+T.check("integrated atom 50 moved", float(np.ptp(lanes["v_x50"]) > 1e-5), 1.0, 0.0, fails)
+T.check("the spheres spin (friction)", float(lanes["c_erot"][-1] > 0), 1.0, 0.0, fails)
+T.finish(fails)
