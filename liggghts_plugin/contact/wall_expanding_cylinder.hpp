@@ -184,8 +184,8 @@ struct ExpandingCylinderWalls {
     contacts(p, R, uw, dt, update, tally, s, work, none, NearWallGrains::Pass::all);
   }
 
-  // The same pass with a list of the grains near a wall (the issue's "the
-  // wall's work only on grains near it"):
+  // The same pass with a list of the grains near a wall, so that the steps
+  // between two neighbour builds visit only those:
   // - Pass::record visits every grain, as the pass above, and lists those
   //   that could touch a wall before the engine next rebuilds its neighbour
   //   lists: a grain whose gap to the cylinder or to the base is below
