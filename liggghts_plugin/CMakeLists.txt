@@ -35,24 +35,10 @@ target_include_directories(collapse_liggghts_styles PUBLIC ${CMAKE_CURRENT_SOURC
 # LIGGGHTS' own headers are not -Wall clean: include them as system headers.
 target_include_directories(collapse_liggghts_styles SYSTEM PUBLIC ${LIGGGHTS_INCLUDE_DIR})
 target_link_libraries(collapse_liggghts_styles PUBLIC collapse_contact ${LIGGGHTS_LIBRARY} MPI::MPI_CXX)
-# The pair loop is most of a run's time; built for this machine's CPU it
-# runs faster (paper a = 2 column: 123-126 -> 139-155 steps/s with FMA
-# contraction). -ffp-contract=off: no fused multiply-add placed by the
-# compiler, so that the loop with the energy tallies and the loop without
-# them compute the same forces to the bit (dem.switches asserts that the
-# tallies change no trajectory; with contraction they differed by 7e-5 m).
-# -fno-math-errno: a square root needs no errno check (every one the styles
-# take is of a sum of squares, >= 0; the values are the same), so that the
-# pair loop's batch of contacts is computed in vector lanes
-# (contact/pair_loop.hpp, contact_lanes; with the check GCC keeps the loop
-# scalar). -fno-trapping-math: the project traps no floating-point
-# exception, so the law's branches may be computed on both sides and
-# selected; without AVX-512's masks (AVX2, SSE2) GCC vectorises the batch
-# only so (the same values).
-if(COLLAPSE_NATIVE)
-  target_compile_options(collapse_liggghts_styles PRIVATE -march=native)
-endif()
-target_compile_options(collapse_liggghts_styles PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)
+# compiled as every DEM style is (style_flags.cmake: -march=native, no FMA
+# contraction, no errno, no trapping math)
+include(${CMAKE_CURRENT_SOURCE_DIR}/style_flags.cmake)
+collapse_style_flags(collapse_liggghts_styles)
 
 add_executable(liggghts-collapse driver/driver_main.cpp driver/collapse_run.cpp driver/packing.cpp
   driver/checkpoint.cpp driver/engine.cpp)

@@ -10,6 +10,8 @@ set(COLLAPSE_LAMMPS_STYLE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/../engine/fix_energy_budget.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../engine/fix_nve_sphere_lanes.cpp)
 
+include(${CMAKE_CURRENT_LIST_DIR}/../style_flags.cmake)
+
 # How the styles are compiled: the fixes of ../engine/ for LAMMPS
 # (../engine/engine_api.h), the law's headers of ../contact/ and ../../common/,
 # LAMMPS' headers (src/ and src/GRANULAR/ of LAMMPS_SRC) as system headers
@@ -22,10 +24,6 @@ function(collapse_lammps_style_options target scope lammps_src)
     ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/../engine ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/..
     ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/../..)
   target_include_directories(${target} SYSTEM ${scope} ${lammps_src} ${lammps_src}/GRANULAR)
-  if(COLLAPSE_NATIVE)
-    target_compile_options(${target} PRIVATE -march=native)
-  endif()
-  # -fno-math-errno -fno-trapping-math: as for the LIGGGHTS styles
-  # (../CMakeLists.txt), the pair loop's contacts computed in vector lanes
-  target_compile_options(${target} PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)
+  # as the LIGGGHTS styles (../style_flags.cmake)
+  collapse_style_flags(${target})
 endfunction()

@@ -14,10 +14,8 @@ add_executable(test_dem_pair_traversals test_pair_traversals.cpp)
 target_link_libraries(test_dem_pair_traversals PRIVATE GTest::gtest_main)
 target_include_directories(test_dem_pair_traversals PRIVATE ${PROJECT_SOURCE_DIR}/liggghts_plugin ${PROJECT_SOURCE_DIR})
 # the styles' flags, so that the batch of contacts runs in vector lanes here too
-target_compile_options(test_dem_pair_traversals PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)
-if(COLLAPSE_NATIVE)
-  target_compile_options(test_dem_pair_traversals PRIVATE -march=native)
-endif()
+include(${PROJECT_SOURCE_DIR}/liggghts_plugin/style_flags.cmake)
+collapse_style_flags(test_dem_pair_traversals)
 gtest_discover_tests(test_dem_pair_traversals TEST_PREFIX dem.pair. PROPERTIES LABELS dem)
 
 # the expanding wall's list of the grains near it (NearWallGrains), compiled
@@ -25,7 +23,7 @@ gtest_discover_tests(test_dem_pair_traversals TEST_PREFIX dem.pair. PROPERTIES L
 add_executable(test_dem_wall_near_grains test_wall_near_grains.cpp)
 target_link_libraries(test_dem_wall_near_grains PRIVATE GTest::gtest_main)
 target_include_directories(test_dem_wall_near_grains PRIVATE ${PROJECT_SOURCE_DIR}/liggghts_plugin ${PROJECT_SOURCE_DIR})
-target_compile_options(test_dem_wall_near_grains PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)
+collapse_style_flags(test_dem_wall_near_grains)
 gtest_discover_tests(test_dem_wall_near_grains TEST_PREFIX dem.wall. PROPERTIES LABELS dem)
 
 if(TARGET liggghts-collapse)
