@@ -273,17 +273,15 @@ struct ExpandingCylinderWalls {
       if (!(p.mask[i] & p.groupbit)) continue;
       const double ri = p.radius[i];
       double* xi = p.x[i];
-      if (Mode == P::record) {
-        const double ddx = xi[0] - opt.cx, ddy = xi[1] - opt.cy;
-        if (near_a_wall(ddx * ddx + ddy * ddy, xi[2], R, ri, near.margin)) near.grains.push_back(i);
-      }
+      // the grain's offset from the axis, for the cylinder and the list
+      const double dx = xi[0] - opt.cx, dy = xi[1] - opt.cy;
+      const double r2 = dx * dx + dy * dy;
+      if (Mode == P::record && near_a_wall(r2, xi[2], R, ri, near.margin)) near.grains.push_back(i);
       // which walls this grain touches
-      double rp = 0, delta_c = 0, delta_b = 0, dx = 0, dy = 0;
+      double rp = 0, delta_c = 0, delta_b = 0;
       bool on_cylinder = false, on_base = false;
       if (opt.cylinder) {
         const double z = xi[2];
-        dx = xi[0] - opt.cx, dy = xi[1] - opt.cy;
-        const double r2 = dx * dx + dy * dy;
         if (z >= opt.zlo && z <= opt.zhi && !surely_inside(r2, R, ri)) {
           rp = std::sqrt(r2);
           delta_c = rp + ri - R;

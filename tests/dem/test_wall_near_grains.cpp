@@ -51,9 +51,21 @@ struct Grains {
       }
       if (u(rng) < 0.05) mask[i] = 0;  // not in the fix's group
     }
+    bind();
+  }
+  Grains(const Grains& o) = delete;
+  // the state of o, copied (the row pointers of this one's arrays)
+  void assign(const Grains& o) {
+    x = o.x; v = o.v; omega = o.omega; f = o.f; torque = o.torque;
+    radius = o.radius; rmass = o.rmass; shear = o.shear; mask = o.mask;
+    bind();
+  }
+  // the engines' row pointers into the flat arrays
+  void bind() {
+    xp.resize(n); vp.resize(n); op.resize(n); fp.resize(n); tp.resize(n); sp.resize(n);
     for (int i = 0; i < n; ++i) {
-      xp.push_back(&x[3 * i]); vp.push_back(&v[3 * i]); op.push_back(&omega[3 * i]);
-      fp.push_back(&f[3 * i]); tp.push_back(&torque[3 * i]); sp.push_back(&shear[12 * i]);
+      xp[i] = &x[3 * i]; vp[i] = &v[3 * i]; op[i] = &omega[3 * i];
+      fp[i] = &f[3 * i]; tp[i] = &torque[3 * i]; sp[i] = &shear[12 * i];
     }
   }
   ParticleArrays arrays() {
@@ -115,12 +127,7 @@ int differing_steps(double skin, double margin, double move, int steps, int* con
                       sf.base_contacts == sl.base_contacts;
     if (!same) {
       ++bad;
-      listed = full;  // start the next step from equal states again
-      for (int i = 0; i < listed.n; ++i) {
-        listed.xp[i] = &listed.x[3 * i]; listed.vp[i] = &listed.v[3 * i];
-        listed.op[i] = &listed.omega[3 * i]; listed.fp[i] = &listed.f[3 * i];
-        listed.tp[i] = &listed.torque[3 * i]; listed.sp[i] = &listed.shear[12 * i];
-      }
+      listed.assign(full);  // start the next step from equal states again
       tl = tf;
       work_l = work_f;
     }
