@@ -52,10 +52,10 @@ struct PairLoopView {
   int* const* contact_flag = nullptr;
   double* const* history = nullptr;
   int stride = 0, offset = 0, size = 0;
-  // a pair out of contact: clear its history (and flag) only when its flag
-  // was set (both engines' pairs: a flag of 0 means a zero history), or
-  // always (what LAMMPS' own granular pairs do with their touch array)
-  bool clear_only_flagged = false;
+  // a pair out of contact clears its history (and flag) only when its flag
+  // is set: in both engines a flag of 0 means a zero history (the loop
+  // clears the two together, and the engines' history fixes give a pair
+  // they do not carry over a flag of 0 and zero values)
   bool keep_history = false;  // LIGGGHTS' option: a pair out of contact keeps its history
   bool lever_contact = true;  // lever arm r - delta/2 (else r)
   bool apply = true;          // add forces and torques (LIGGGHTS' computeflag)
@@ -287,8 +287,8 @@ void flush(const PairLoopView& d, const LinearSpringDashpot& law, ContactBatch& 
 //   - in blocks of kBlock neighbours, two passes each (Split = true):
 //     1. which neighbours touch, without a branch (their distances kept
 //        for pass 2), and which of those that do not must forget their
-//        history (a contact that has just opened, rare; with
-//        clear_only_flagged = false, every one); their histories cleared;
+//        history (a contact that has just opened, rare); their
+//        histories cleared;
 //     2. the touching ones' inputs gathered into the ContactBatch, which is
 //        computed lane by lane whenever it is full, and at the end.
 //     In the packed column about half the neighbours touch (49 % of the
@@ -308,10 +308,8 @@ template <bool Rolling, bool Split, class Tally, class VirialTally>
   const double* const x = d.x;
   PairLoopStats stats;
   // which pairs apart forget their history: none when the engine keeps it
-  // or has no flags; else those flagged in contact, or all
-  // (clear_only_flagged = false)
+  // or has no flags; else those flagged in contact
   const int may_clear = !d.keep_history && d.contact_flag ? 1 : 0;
-  const int clear_all = d.clear_only_flagged ? 0 : 1;
   // the split traversal's batch (thread_local: one per thread, allocated once)
   static thread_local ContactBatch batch_store;
   ContactBatch& batch = batch_store;
@@ -404,7 +402,7 @@ template <bool Rolling, bool Split, class Tally, class VirialTally>
     };
     // whether the jj-th neighbour, apart, must forget (0 or 1, no branch)
     auto must_forget = [&](int jj) __attribute__((always_inline)) {
-      return may_clear ? (cflags[jj] != 0) | clear_all : 0;
+      return may_clear ? static_cast<int>(cflags[jj] != 0) : 0;
     };
     // the history of the jj-th neighbour, apart, forgotten
     auto forget = [&](int jj) __attribute__((always_inline)) {

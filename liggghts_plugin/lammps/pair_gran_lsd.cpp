@@ -71,12 +71,11 @@ void PairGranLSD<Tally>::compute(int eflag, int vflag) {
   d.stride = size_history;
   d.offset = 0;
   d.size = size_history;
-  // a pair apart forgets only if its touch flag is set: fix NEIGH_HISTORY
-  // gives every pair it does not carry over a flag of 0 and zero values, and
-  // the loop clears flag and values together, so a flag of 0 means a zero
-  // history (the same state as LAMMPS' own pairs, which zero every apart
-  // pair's values each step: +5.9 % steps/s on the paper a = 2.0 column)
-  d.clear_only_flagged = true;
+  // (a pair apart forgets only if its touch flag is set, PairLoopView: fix
+  // NEIGH_HISTORY gives every pair it does not carry over a flag of 0 and
+  // zero values, so a flag of 0 means a zero history, the same state as
+  // LAMMPS' own pairs reach by zeroing every apart pair's values each step;
+  // +5.9 % steps/s on the paper a = 2.0 column)
   d.keep_history = false;
   d.lever_contact = opt_.lever_contact;
   d.apply = true;

@@ -104,7 +104,6 @@ void PairGranLSD<Tally>::compute_force(int eflag, int vflag, int addflag) {
   d.stride = dnum();
   d.offset = history_offset_;
   d.size = history_size_;
-  d.clear_only_flagged = true;
   d.keep_history = keep_history_;
   d.lever_contact = true;
   d.apply = computeflag();

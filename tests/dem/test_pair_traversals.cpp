@@ -66,7 +66,7 @@ struct Cluster {
     }
   }
 
-  PairLoopView view(double dt, bool clear_only_flagged) {
+  PairLoopView view(double dt) {
     PairLoopView d;
     d.x = x.data(); d.v = v.data(); d.f = f.data(); d.omega = omega.data(); d.torque = torque.data();
     d.radius = radius.data(); d.rmass = rmass.data(); d.type = type.data(); d.mask = mask.data();
@@ -75,7 +75,6 @@ struct Cluster {
     d.neighmask = ~0;
     d.contact_flag = firstflag.data(); d.history = firsthist.data();
     d.stride = 6; d.offset = 0; d.size = 6;
-    d.clear_only_flagged = clear_only_flagged;
     d.dt = dt;
     return d;
   }
@@ -96,7 +95,7 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
-void compare_traversals(bool rolling, bool clear_only_flagged) {
+void compare_traversals(bool rolling) {
   LinearSpringDashpot law;
   law.set(2e3, 1.6e3, 0.6, 0.5, 1.0);
   if (rolling) law.rolling.set(0.4, 0.3);
@@ -108,7 +107,7 @@ void compare_traversals(bool rolling, bool clear_only_flagged) {
   auto no_virial = [](int, int, const double*, double, double, double) {};
   long touched_first = -1, touched_last = -1;
   for (int step = 0; step < 300; ++step) {
-    const PairLoopView da = a.view(dt, clear_only_flagged), db = b.view(dt, clear_only_flagged);
+    const PairLoopView da = a.view(dt), db = b.view(dt);
     ta.reset_elastic();
     tb.reset_elastic();
     const PairLoopStats sa = rolling ? pair_loop_detail::loop<true, false>(da, law, ta, no_virial)
@@ -145,9 +144,8 @@ void compare_traversals(bool rolling, bool clear_only_flagged) {
 
 }  // namespace
 
-TEST(PairTraversals, OnePassAndSplitAreBitIdentical) { compare_traversals(false, true); }
-TEST(PairTraversals, OnePassAndSplitAreBitIdenticalWithRolling) { compare_traversals(true, true); }
-TEST(PairTraversals, OnePassAndSplitAreBitIdenticalClearingAlways) { compare_traversals(true, false); }
+TEST(PairTraversals, OnePassAndSplitAreBitIdentical) { compare_traversals(false); }
+TEST(PairTraversals, OnePassAndSplitAreBitIdenticalWithRolling) { compare_traversals(true); }
 
 // The split is chosen for a list that touches in part, not for one that
 // touches nowhere or everywhere (or for the first pass, with no record).
