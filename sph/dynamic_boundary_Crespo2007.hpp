@@ -110,18 +110,34 @@ class DynamicBoundaryCrespo2007 {
   }
 
   // Positions, velocities and outward normals at time t.
-  void kinematics(double t, double* pos, double* vel, double* normal) const {
+  // Thread u of T writes the ring columns [nc u / T, nc (u + 1) / T) (nc
+  // columns of nz_ levels, ring-major: layer by layer, then by angle). Only
+  // x and y change with time (the rings widen at a constant speed); the
+  // rest is written when all (after the rings or the arrays changed): the
+  // stores of the nine values were 2.5 % of a step on two threads.
+  void kinematics(double t, int T, int u, bool all, double* pos, double* vel, double* normal) const {
     const double r = radius(t);
-    long idx = 0, ring = 0;
+    long ring = 0;
+    const long nc = static_cast<long>(cs_.size() / 2);
+    const long cb = nc * u / T, ce = nc * (u + 1) / T;
     for (int l = 0; l < p_.layers; ++l) {
       const double R = r + (l + 0.5) * p_.dx;
-      const int n = static_cast<int>(theta_[l].size());
-      for (int k = 0; k < n; ++k, ++ring) {
-        const double c = cs_[2 * ring], s = cs_[2 * ring + 1];
-        for (int iz = 0; iz < nz_; ++iz, ++idx) {
-          pos[3 * idx] = R * c;
-          pos[3 * idx + 1] = R * s;
-          pos[3 * idx + 2] = z_level(iz);
+      const long n = static_cast<long>(theta_[l].size());
+      const long kb = std::max(cb, ring), ke = std::min(ce, ring + n);
+      for (long k = kb; k < ke; ++k) {
+        const double c = cs_[2 * k], s = cs_[2 * k + 1];
+        const double x = R * c, y = R * s;
+        if (!all) {
+          for (long idx = k * nz_; idx < (k + 1) * nz_; ++idx) {
+            pos[3 * idx] = x;
+            pos[3 * idx + 1] = y;
+          }
+          continue;
+        }
+        for (long iz = 0, idx = k * nz_; iz < nz_; ++iz, ++idx) {
+          pos[3 * idx] = x;
+          pos[3 * idx + 1] = y;
+          pos[3 * idx + 2] = z_level(static_cast<int>(iz));
           vel[3 * idx] = p_.speed * c;
           vel[3 * idx + 1] = p_.speed * s;
           vel[3 * idx + 2] = 0.0;
@@ -130,6 +146,7 @@ class DynamicBoundaryCrespo2007 {
           normal[3 * idx + 2] = 0.0;
         }
       }
+      ring += n;
     }
   }
 
@@ -139,9 +156,11 @@ class DynamicBoundaryCrespo2007 {
   // The wall particles' part of a stage's extras: density rho, 1/rho and
   // q = -p/rho^2 (the isotropic stress term of the pair), of the full-step
   // or the half-step densities.
-  void pair_state(bool half, double* rho, double* inv_rho, double* q) const {
+  // (thread u of T: the particles [n u / T, n (u + 1) / T))
+  void pair_state(bool half, int T, int u, double* rho, double* inv_rho, double* q) const {
     const std::vector<double>& wr = half ? rho_half_ : rho_;
-    for (std::size_t w = 0; w < wr.size(); ++w) {
+    const long nw = static_cast<long>(wr.size());
+    for (long w = nw * u / T; w < nw * (u + 1) / T; ++w) {
       const double r = wr[w];
       rho[w] = r;
       inv_rho[w] = 1.0 / r;
@@ -258,7 +277,8 @@ template <class Kern, bool AV, bool FreeSlip>
   const int nm = static_cast<int>(s.nm);
   const double supp2 = s.supp2;
   int jj[kPairBlock + kPairLanes];
-  double bdr[kPairBlock + kPairLanes];
+  double bdr[kPairBlock + kPairLanes], bc[kPairBlock + kPairLanes];
+  double bu[3][kPairBlock + kPairLanes], bg[3][kPairBlock + kPairLanes];
   for (int k0 = 0; k0 < count; k0 += kPairBlock) {
     const int kn = std::min(kPairBlock, count - k0);
     // 1. within the support, padded to whole vectors with copies of the
@@ -269,8 +289,7 @@ template <class Kern, bool AV, bool FreeSlip>
     // 2. the pair terms in SIMD lanes (those of the scalar loop this
     // replaced, in its order; i's sums as lane sums: round-off)
     double a0 = 0, a1 = 0, a2 = 0, dr = 0, pav = 0, pwall = 0;
-    double l0 = 0, l1 = 0, l2 = 0, l3 = 0, l4 = 0, l5 = 0, l6 = 0, l7 = 0, l8 = 0;
-#pragma omp simd simdlen(kPairLanes) reduction(+ : a0, a1, a2, dr, pav, pwall, l0, l1, l2, l3, l4, l5, l6, l7, l8)
+#pragma omp simd simdlen(kPairLanes) reduction(+ : a0, a1, a2, dr, pav, pwall)
     for (int k = 0; k < n_padded; ++k) {
       const int j = jj[k];
       const int w = j - nm;
@@ -308,11 +327,13 @@ template <class Kern, bool AV, bool FreeSlip>
       pwall += m * ((fix * (pi.v[0] - u0) + fiy * (pi.v[1] - u1) + fiz * (pi.v[2] - u2)) + (fwx * pi.v[0] + fwy * pi.v[1] + fwz * pi.v[2]));
       dr += m * ug;
       bdr[k] = m * ug;
-      const double c = m * einv[j];
-      l0 -= c * u0 * g0; l1 -= c * u0 * g1; l2 -= c * u0 * g2;
-      l3 -= c * u1 * g0; l4 -= c * u1 * g1; l5 -= c * u1 * g2;
-      l6 -= c * u2 * g0; l7 -= c * u2 * g1; l8 -= c * u2 * g2;
+      bc[k] = m * einv[j];
+      bu[0][k] = u0; bu[1][k] = u1; bu[2][k] = u2;
+      bg[0][k] = g0; bg[1][k] = g1; bg[2][k] = g2;
     }
+    // 2b. i's velocity gradient in lanes of its own (as material_pairs)
+    double l0 = 0, l1 = 0, l2 = 0, l3 = 0, l4 = 0, l5 = 0, l6 = 0, l7 = 0, l8 = 0;
+    velocity_gradient_lanes(n_padded, bc, bu, bg, l0, l1, l2, l3, l4, l5, l6, l7, l8);
     ri.a[0] += a0; ri.a[1] += a1; ri.a[2] += a2;
     wax += a0;  // the cylinder's horizontal force on i: all of i's wall-pair force
     way += a1;

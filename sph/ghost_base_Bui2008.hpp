@@ -223,10 +223,11 @@ class GhostBaseBui2008 {
   }
 
   // Fills the state of the mirror extras from their sources.
-  void refresh(std::size_t ne, const int* src, const uint8_t* xf, const double* pos,
+  // (the mirrors [b, e), so that threads can share the rows)
+  void refresh(long b, long e, const int* src, const uint8_t* xf, const double* pos,
                const double* vel, const double* rho, const double* sig, double* epos,
                double* evel, double* erho, double* esig) const {
-    for (std::size_t k = 0; k < ne; ++k) {
+    for (long k = b; k < e; ++k) {
       const MirrorTransform& t = table_[xf[k]];
       const int s = src[k];
       for (int d = 0; d < 3; ++d) {

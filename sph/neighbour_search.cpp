@@ -19,6 +19,7 @@ void CellLinkedSearch::size(std::size_t n, int threads) {
   pl_.n_mirror.resize(n);
   pl_.n_wall.resize(n);
   pl_.range.resize(threads + 1);
+  pl_.rows_end.resize(threads);
 }
 
 void CellLinkedSearch::reserve_extras(std::size_t cap) {
@@ -144,6 +145,7 @@ void CellLinkedSearch::build_lists(const ParticleState& s, const ExtraParticles&
     list.clear();
     thread_local std::vector<int> walls;
     walls.clear();
+    long rows_end = pl_.range[t + 1];
     for (long i = pl_.range[t]; i < pl_.range[t + 1]; ++i) {
       int c[3] = {0, 0, 0};
       grid_.coords(&s.pos[3 * i], c);
@@ -167,6 +169,7 @@ void CellLinkedSearch::build_lists(const ParticleState& s, const ExtraParticles&
                   const double ax = xi - s.pos[3 * j], ay = yi - s.pos[3 * j + 1], az = zi - s.pos[3 * j + 2];
                   if (ax * ax + ay * ay + az * az < cut2) {
                     list.push_back(static_cast<int>(j));
+                    rows_end = std::max(rows_end, j + 1);
                     ++cm;
                   }
                 }
@@ -193,6 +196,7 @@ void CellLinkedSearch::build_lists(const ParticleState& s, const ExtraParticles&
       pl_.n_wall[i] = static_cast<int>(walls.size());
       list.insert(list.end(), walls.begin(), walls.end());
     }
+    pl_.rows_end[t] = rows_end;
   }
 }
 

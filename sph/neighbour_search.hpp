@@ -62,6 +62,11 @@ struct PairLists {
   std::vector<long> begin;
   std::vector<int> n_mat, n_mirror, n_wall;
   std::vector<long> range;  // thread t handles [range[t], range[t+1])
+  // The material rows thread t's pairs write (its i and their j > i):
+  // [range[t], rows_end[t]). Its rate buffers are zeroed and reduced on these
+  // rows only, so that a thread does not clear or read, every stage, the
+  // rows that only the other threads' pairs touch.
+  std::vector<long> rows_end;
 };
 
 // The search's state between two rebuilds: the grid, the cell of every

@@ -59,9 +59,10 @@ struct RatesKernel {
   }
 
   // The stage's per-particle terms of the thread's even share [b, e): 1/rho,
-  // sigma/rho^2, the artificial stress R; and the thread's zeroed buffers.
-  static void prepare(const PairContext& c, const ParticleState& s, std::size_t nw, bool half, int t, long b, long e,
-                      StageRates& r) {
+  // sigma/rho^2, the artificial stress R; and the thread's buffers zeroed on
+  // the rows its pairs write (pl.range[t], pl.rows_end[t]).
+  static void prepare(const PairContext& c, const ParticleState& s, const PairLists& pl, std::size_t nw, bool half,
+                      int t, long b, long e, StageRates& r) {
     const double* R = s.density(half).data();
     const double* S = s.stress(half).data();
     for (long i = b; i < e; ++i) {
@@ -71,10 +72,10 @@ struct RatesKernel {
       for (int k = 0; k < 6; ++k) r.sr2[6 * i + k] = S[6 * i + k] * ir2;
       if constexpr (AS) r.astens[i] = c.as.tensor(S + 6 * i, R[i], &r.asR[6 * i]);
     }
-    const long n = static_cast<long>(s.n);
-    std::fill(r.acc[t].begin(), r.acc[t].begin() + 3 * n, 0.0);
-    std::fill(r.drho[t].begin(), r.drho[t].begin() + n, 0.0);
-    std::fill(r.L[t].begin(), r.L[t].begin() + 9 * n, 0.0);
+    const long lo = pl.range[t], hi = pl.rows_end[t];
+    std::fill(r.acc[t].begin() + 3 * lo, r.acc[t].begin() + 3 * hi, 0.0);
+    std::fill(r.drho[t].begin() + lo, r.drho[t].begin() + hi, 0.0);
+    std::fill(r.L[t].begin() + 9 * lo, r.L[t].begin() + 9 * hi, 0.0);
     if constexpr (Wall) std::fill(r.wdrho[t].begin(), r.wdrho[t].begin() + nw, 0.0);
   }
 
@@ -112,23 +113,44 @@ struct RatesKernel {
     r.power[t] = pw;
   }
 
-  // Adds the other threads' buffers into thread 0's, rows [b, e) (and the
-  // thread's even share of the wall particles), in thread order.
-  static void reduce(int T, std::size_t nw, int t, long b, long e, StageRates& r) {
+  // Sums the threads' buffers into thread 0's, in thread order, on the rows
+  // of thread t's range (and the thread's even share of the wall
+  // particles). A row outside thread u's written rows counts as +0, as its
+  // zeroed row did when every buffer was cleared whole (the same bits); a
+  // row outside thread 0's own is assigned, not added to.
+  static void reduce(const PairLists& pl, int T, std::size_t nw, int t, StageRates& r) {
     double* acc0 = r.acc[0].data();
     double* drho0 = r.drho[0].data();
     double* L0 = r.L[0].data();
-    for (long i = b; i < e; ++i) {
+    for (long i = pl.range[t]; i < pl.range[t + 1]; ++i) {
+      const bool own0 = i < pl.rows_end[0];  // i >= range[0] = 0
+      double a0 = own0 ? acc0[3 * i] : 0.0, a1 = own0 ? acc0[3 * i + 1] : 0.0, a2 = own0 ? acc0[3 * i + 2] : 0.0;
+      double d = own0 ? drho0[i] : 0.0;
+      double l[9];
+      for (int c = 0; c < 9; ++c) l[c] = own0 ? L0[9 * i + c] : 0.0;
       for (int u = 1; u < T; ++u) {
-        const double* a = r.acc[u].data();
-        const double* d = r.drho[u].data();
-        const double* l = r.L[u].data();
-        acc0[3 * i] += a[3 * i];
-        acc0[3 * i + 1] += a[3 * i + 1];
-        acc0[3 * i + 2] += a[3 * i + 2];
-        drho0[i] += d[i];
-        for (int c = 0; c < 9; ++c) L0[9 * i + c] += l[9 * i + c];
+        if (i >= pl.range[u] && i < pl.rows_end[u]) {
+          const double* a = r.acc[u].data();
+          const double* du = r.drho[u].data();
+          const double* lu = r.L[u].data();
+          a0 += a[3 * i];
+          a1 += a[3 * i + 1];
+          a2 += a[3 * i + 2];
+          d += du[i];
+          for (int c = 0; c < 9; ++c) l[c] += lu[9 * i + c];
+        } else {
+          a0 += 0.0;
+          a1 += 0.0;
+          a2 += 0.0;
+          d += 0.0;
+          for (int c = 0; c < 9; ++c) l[c] += 0.0;
+        }
       }
+      acc0[3 * i] = a0;
+      acc0[3 * i + 1] = a1;
+      acc0[3 * i + 2] = a2;
+      drho0[i] = d;
+      for (int c = 0; c < 9; ++c) L0[9 * i + c] = l[c];
     }
     if constexpr (Wall) {
       long wb, we;
@@ -150,11 +172,11 @@ struct RatesKernel {
       const int t = omp_get_thread_num();
       long b, e;
       thread_range(static_cast<long>(s.n), T, t, b, e);
-      prepare(c, s, x.nw, half, t, b, e, r);
+      prepare(c, s, pl, x.nw, half, t, b, e, r);
 #pragma omp barrier
       pairs(c, pl, v, kern, t, r);
 #pragma omp barrier
-      if (T > 1) reduce(T, x.nw, t, b, e, r);
+      if (T > 1) reduce(pl, T, x.nw, t, r);
     }
     StagePowers sum;
     for (int u = 0; u < T; ++u) {

@@ -160,24 +160,35 @@ void Solver::gather(const std::vector<double>& field, int comps, std::vector<dou
     for (int c = 0; c < comps; ++c) out[s.id[i] * comps + c] = field[i * comps + c];
 }
 
-void Solver::refresh_extras(double t, bool half) {
+// Every boundary particle's row depends on its own source only, so the
+// rows are split between the threads (the same values for any split): on
+// two threads this was 4.5 % of the main thread's time while the other
+// waited (paper a = 2.0 column, 2026-12-23).
+void Solver::refresh_extras(double t, bool half, bool all) {
   const ParticleState& s = state_;
   ExtraParticles& ex = extras_;
-  if (ex.nm > 0) {
-    ghosts_.refresh(ex.nm, ex.msrc.data(), ex.mxf.data(), s.x(half).data(), s.v(half).data(),
-                    s.density(half).data(), s.stress(half).data(), ex.pos.data(), ex.vel.data(), ex.rho.data(),
-                    ex.sig.data());
-    for (std::size_t k = 0; k < ex.nm; ++k) {
-      const double ir = 1.0 / ex.rho[k];
-      ex.inv_rho[k] = ir;
-      for (int c = 0; c < 6; ++c) ex.sr2[6 * k + c] = ex.sig[6 * k + c] * ir * ir;
+  const bool mirrors = ex.nm > 0, wall = p_.wall && ex.nw > 0;
+  const long nm = static_cast<long>(ex.nm);
+#pragma omp parallel num_threads(threads_) if (threads_ > 1)
+  {
+    const int T = omp_get_num_threads(), u = omp_get_thread_num();
+    if (mirrors) {
+      const long b = nm * u / T, e = nm * (u + 1) / T;
+      ghosts_.refresh(b, e, ex.msrc.data(), ex.mxf.data(), s.x(half).data(), s.v(half).data(),
+                      s.density(half).data(), s.stress(half).data(), ex.pos.data(), ex.vel.data(), ex.rho.data(),
+                      ex.sig.data());
+      for (long k = b; k < e; ++k) {
+        const double ir = 1.0 / ex.rho[k];
+        ex.inv_rho[k] = ir;
+        for (int c = 0; c < 6; ++c) ex.sr2[6 * k + c] = ex.sig[6 * k + c] * ir * ir;
+      }
+      if (p_.artificial_stress > 0)
+        for (long k = b; k < e; ++k) ex.astens[k] = as_.tensor(&ex.sig[6 * k], ex.rho[k], &ex.asR[6 * k]);
     }
-    if (p_.artificial_stress > 0)
-      for (std::size_t k = 0; k < ex.nm; ++k) ex.astens[k] = as_.tensor(&ex.sig[6 * k], ex.rho[k], &ex.asR[6 * k]);
-  }
-  if (p_.wall && ex.nw > 0) {
-    wall_.kinematics(t, ex.pos.data() + 3 * ex.nm, ex.vel.data() + 3 * ex.nm, ex.norm.data());
-    wall_.pair_state(half, ex.rho.data() + ex.nm, ex.inv_rho.data() + ex.nm, ex.wq.data());
+    if (wall) {
+      wall_.kinematics(t, T, u, all, ex.pos.data() + 3 * ex.nm, ex.vel.data() + 3 * ex.nm, ex.norm.data());
+      wall_.pair_state(half, T, u, ex.rho.data() + ex.nm, ex.inv_rho.data() + ex.nm, ex.wq.data());
+    }
   }
 }
 
@@ -208,7 +219,7 @@ void Solver::rebuild() {
   ++builds_;
   search_.sort_material(state_, cutoff_);
   size_extras();
-  refresh_extras(t_, false);
+  refresh_extras(t_, false, true);
   search_.bin_extras(extras_);
   // ---- pair lists
   search_.balance_threads(static_cast<long>(state_.n), threads_);

@@ -135,7 +135,9 @@ class Solver {
  private:
   void rebuild();
   void size_extras();  // part of rebuild()
-  void refresh_extras(double t, bool half);
+  // The boundary particles' rows for time t and the stage (half): all of
+  // them after a rebuild (all), else only what moves (the wall's x, y).
+  void refresh_extras(double t, bool half, bool all = false);
   void size_buffers();    // parts of set_particles()
   void reserve_extras();
   bool check_state();

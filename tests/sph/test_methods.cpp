@@ -82,6 +82,7 @@ TEST(PairLoop, PressurePairIsEqualAndOpposite) {
   pl.n_mirror = {0, 0};
   pl.n_wall = {0, 0};
   pl.range = {0, 2};
+  pl.rows_end = {2};  // the rows its pairs write: both particles
   sph::StageRates r = rates(2, 1);
   const sph::ArtificialViscosityMonaghan1992 av(p.av_alpha, p.av_beta, p.sound_speed, p.h);
   const sph::ArtificialStressGray2001 as;
