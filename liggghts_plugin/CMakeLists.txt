@@ -29,6 +29,7 @@ add_library(collapse_liggghts_styles STATIC
   engine/fix_wall_expanding_cylinder.cpp
   engine/fix_energy_budget.cpp
   engine/fix_nve_sphere_lanes.cpp
+  engine/fix_weight_lanes.cpp
   liggghts/register_styles.cpp)
 target_include_directories(collapse_liggghts_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/liggghts ${CMAKE_CURRENT_SOURCE_DIR}/engine
   ${CMAKE_CURRENT_SOURCE_DIR}/driver)

@@ -10,6 +10,7 @@
 #include "fix_nve_sphere_lanes.h"
 #include "fix_rotational_resistance.h"
 #include "fix_wall_expanding_cylinder.h"
+#include "fix_weight_lanes.h"
 #include "pair_gran_lsd.h"
 
 namespace collapse {
@@ -41,6 +42,8 @@ inline const std::vector<LammpsStyle>& lammps_styles() {
        &lammps_fix_creator<FixEnergyBudget>},
       {"nve/sphere/lanes", "nve/sphere for 3-d spheres in vector lanes (the same bits)", nullptr,
        &lammps_fix_creator<FixNVESphereLanes>},
+      {"weight/lanes", "fix gravity (vector style) for spheres, the forces to the bit", nullptr,
+       &lammps_fix_creator<FixWeightLanes>},
   };
   return styles;
 }

@@ -8,7 +8,8 @@ set(COLLAPSE_LAMMPS_STYLE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/../engine/fix_rotational_resistance.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../engine/fix_wall_expanding_cylinder.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../engine/fix_energy_budget.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/../engine/fix_nve_sphere_lanes.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/../engine/fix_nve_sphere_lanes.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../engine/fix_weight_lanes.cpp)
 
 include(${CMAKE_CURRENT_LIST_DIR}/../style_flags.cmake)
 

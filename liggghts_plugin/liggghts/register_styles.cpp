@@ -6,6 +6,7 @@
 
 #include "fix_energy_budget.h"
 #include "fix_nve_sphere_lanes.h"
+#include "fix_weight_lanes.h"
 #include "fix_rotational_resistance.h"
 #include "fix_wall_expanding_cylinder.h"
 #include "lammps.h"
@@ -55,6 +56,7 @@ void register_liggghts_styles(LAMMPS_NS::LAMMPS* lmp) {
   fixes["wall/base_plane"] = &fix_creator<LAMMPS_NS::FixWallExpandingCylinder>;
   fixes["energy/budget"] = &fix_creator<LAMMPS_NS::FixEnergyBudget>;
   fixes["nve/sphere/lanes"] = &fix_creator<LAMMPS_NS::FixNVESphereLanes>;
+  fixes["weight/lanes"] = &fix_creator<LAMMPS_NS::FixWeightLanes>;
 }
 
 void register_styles(LAMMPS_NS::LAMMPS* lmp) { register_liggghts_styles(lmp); }

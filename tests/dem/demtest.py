@@ -99,6 +99,44 @@ timestep {dt!r}
 """
 
 
+def colliding_mixture(d=1e-3, rho=2650.0, kn=1000.0, kt=800.0, e=0.75, mu=0.445):
+    """The start of a script in which 216 spheres of three sizes and two
+    densities (d, 0.9 d, 1.08 d; rho, rho, 0.8 rho: three masses, so that a
+    wrong rounding cannot be right by chance for one value), on a loose
+    lattice with pseudo-random velocities, collide in a periodic box with
+    the project's pair (friction gives them spins); atoms 1 - 20 form the
+    group `few`, the others `rest`. The step: t_c / 50 of two type-1
+    spheres. (script, dt); the caller adds its fixes, thermo and run. Used
+    by the tests that compare a project fix with the engine's own to the
+    bit (nve/sphere/lanes, weight/lanes)."""
+    m = sphere_mass(d, rho)
+    dt = contact_time(m / 2, kn, gamma_n(m / 2, kn, e)) / 50
+    pair = (f"pair_style gran/lsd kn {kn} kt {kt} e {e} mu {mu}\n" if LAMMPS else
+            f"pair_style gran model lsd kn {kn} kt {kt} e {e} mu {mu}\n")
+    return HEADER.format(boundary="p p p") + f"""
+region box block 0 0.0066 0 0.0066 0 0.0066
+create_box 3 box
+lattice sc 0.0011
+create_atoms 1 region box
+set group all type/fraction 2 0.35 1234
+set group all type/fraction 3 0.35 5678
+set type 1 diameter {d} density {rho}
+set type 2 diameter {0.9 * d} density {rho}
+set type 3 diameter {1.08 * d} density {0.8 * rho}
+variable ux atom 0.3*sin(7919*x+104729*y*z+1)
+variable uy atom 0.3*sin(6007*y+95071*x*z+2)
+variable uz atom 0.3*sin(5009*z+87011*x*y+3)
+velocity all set v_ux v_uy v_uz
+neighbor 2e-4 bin
+neigh_modify delay 0
+{pair}pair_coeff * *
+timestep {dt!r}
+group few id <> 1 20
+group rest subtract all few
+compute erot all erotate/sphere
+""", dt
+
+
 def jiggled_block(nx, d, rho, seed=7):
     """A cubic block of nx^3 spheres of diameter d at spacing 0.99 d (each
     one overlapping its neighbours), jiggled by up to 0.5 % of d, with

@@ -14,37 +14,12 @@ tests/lammps)."""
 import numpy as np
 import demtest as T
 
-d, rho, kn, kt, e, mu = 1e-3, 2650.0, 1000.0, 800.0, 0.75, 0.445
-m = T.sphere_mass(d, rho)
-dt = T.contact_time(m / 2, kn, T.gamma_n(m / 2, kn, e)) / 50
-pair = (f"pair_style gran/lsd kn {kn} kt {kt} e {e} mu {mu}\n" if T.LAMMPS else
-        f"pair_style gran model lsd kn {kn} kt {kt} e {e} mu {mu}\n")
-
 
 def run(integrator):
-    script = T.HEADER.format(boundary="p p p") + f"""
-region box block 0 0.0066 0 0.0066 0 0.0066
-create_box 3 box
-lattice sc 0.0011
-create_atoms 1 region box
-set group all type/fraction 2 0.35 1234
-set group all type/fraction 3 0.35 5678
-set type 1 diameter {d} density {rho}
-set type 2 diameter {0.9 * d} density {rho}
-set type 3 diameter {1.08 * d} density {0.8 * rho}
-variable ux atom 0.3*sin(7919*x+104729*y*z+1)
-variable uy atom 0.3*sin(6007*y+95071*x*z+2)
-variable uz atom 0.3*sin(5009*z+87011*x*y+3)
-velocity all set v_ux v_uy v_uz
-neighbor 2e-4 bin
-neigh_modify delay 0
-{pair}pair_coeff * *
-timestep {dt!r}
-group frozen id <> 1 20
-group moving subtract all frozen
+    scene, _ = T.colliding_mixture()
+    script = scene + f"""
 fix grav all gravity 9.81 vector 0 0 -1
-fix integr moving {integrator}
-compute erot all erotate/sphere
+fix integr rest {integrator}
 variable xc equal xcm(all,x)
 variable zc equal xcm(all,z)
 variable vc equal vcm(all,z)

@@ -4,7 +4,7 @@
 # liggghts-collapse, and the engine-neutral DEM tests of tests/dem run again
 # on LAMMPS (energy budget of a column, np 2 against np 1, checkpoint and
 # resume, the rolling sphere between two plates, nve/sphere/lanes against
-# nve/sphere).
+# nve/sphere, weight/lanes against gravity).
 if(NOT TARGET lammps-collapse)
   return()
 endif()
@@ -38,7 +38,7 @@ set(COLLAPSE_PLUGIN_LMP "${PROJECT_SOURCE_DIR}/third_party/lammps-plugin-build/l
 set_tests_properties(lammps.plugin_load PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
   ENVIRONMENT "${_env};COLLAPSE_LAMMPS_PLUGIN=$<TARGET_FILE:collapse_lammps_plugin>;COLLAPSE_PLUGIN_LMP=${COLLAPSE_PLUGIN_LMP};COLLAPSE_LAMMPS_SOURCE=${COLLAPSE_LAMMPS_SOURCE}")
 
-foreach(n energy_budget mpi resume rolling_between_plates nve_sphere_lanes)
+foreach(n energy_budget mpi resume rolling_between_plates nve_sphere_lanes weight_lanes)
   add_test(NAME lammps.dem_${n} COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/dem/test_${n}.py
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(lammps.dem_${n} PROPERTIES LABELS lammps TIMEOUT 600

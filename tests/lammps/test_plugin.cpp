@@ -51,7 +51,8 @@ TEST(LammpsPlugin, RegistersAndRunsEveryStyle) {
                                                    {"wall/expanding_cylinder", "fix"},
                                                    {"wall/base_plane", "fix"},
                                                    {"energy/budget", "fix"},
-                                                   {"nve/sphere/lanes", "fix"}};
+                                                   {"nve/sphere/lanes", "fix"},
+                                                   {"weight/lanes", "fix"}};
   EXPECT_EQ(g_seen, want);
 
   for (const char* c :
@@ -60,7 +61,7 @@ TEST(LammpsPlugin, RegistersAndRunsEveryStyle) {
         "lattice sc 1.3e-3", "region col cylinder z 0 0 0.004 0.0006 0.008 units box",
         "create_atoms 1 region col", "set type 1 diameter 1e-3", "set type 1 density 2650",
         "pair_style gran/lsd kn 1000 kt 800 e 0.7 mu 0.4", "pair_coeff * *",
-        "neighbor 1e-4 bin", "timestep 2e-6", "fix grav all gravity 9.81 vector 0 0 -1",
+        "neighbor 1e-4 bin", "timestep 2e-6", "fix grav all weight/lanes 9.81 vector 0 0 -1",
         "fix integr all nve/sphere/lanes", "fix rr all rotational/resistance 0.95",
         "fix w all wall/expanding_cylinder radius 0.0045 rate 0.01 center 0 0 base 0 kn 1000 kt 800 e 0.7 mu 0.4",
         "fix eb all energy/budget", "run 2000"})

@@ -52,7 +52,7 @@ MIN_THERMO = 20
 sys.path.insert(0, os.path.join(SRC, "scripts"))
 from collapse.driver_log import driver_runs, driver_variables  # noqa: E402
 STYLES = {"gran/lsd", "rotational/resistance", "wall/expanding_cylinder", "wall/base_plane", "energy/budget",
-          "nve/sphere/lanes"}
+          "nve/sphere/lanes", "weight/lanes"}
 
 
 def run(cmd, cwd):
