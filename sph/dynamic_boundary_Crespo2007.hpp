@@ -260,7 +260,12 @@ class DynamicBoundaryCrespo2007 {
 // Returns the cylinder's horizontal force per unit mass on i in (wax, way).
 // Vectorised across the wall particles as material_pairs is (within_support,
 // then the pair terms in SIMD lanes, then the scatter into wdrho): 3.5 %
-// fewer seconds a step on the paper a = 2.0 column (one thread).
+// fewer seconds a step on the paper a = 2.0 column (one thread). i's
+// velocity-gradient sums stay in pass 2 here: taken in lanes of their own
+// (velocity_gradient_lanes, as the material pairs do) they were 2.5 %
+// faster but not the same bits, and that round-off alone moved the runout
+// of tests/python/test_sph_resolution.py at r_i/dx = 8 by 0.9 %, past its
+// 2 % bound between r_i/dx = 8 and 10 (docs/results/speed.md).
 template <class Kern, bool AV, bool FreeSlip>
 [[gnu::always_inline]] inline void wall_pairs(const Kern kern, const ArtificialViscosityMonaghan1992 av, const StageView s,
                        const ParticleI pi, const int* nb, int count, RatesI& ri, double* wdrho, StagePowers& pw,
@@ -277,8 +282,7 @@ template <class Kern, bool AV, bool FreeSlip>
   const int nm = static_cast<int>(s.nm);
   const double supp2 = s.supp2;
   int jj[kPairBlock + kPairLanes];
-  double bdr[kPairBlock + kPairLanes], bc[kPairBlock + kPairLanes];
-  double bu[3][kPairBlock + kPairLanes], bg[3][kPairBlock + kPairLanes];
+  double bdr[kPairBlock + kPairLanes];
   for (int k0 = 0; k0 < count; k0 += kPairBlock) {
     const int kn = std::min(kPairBlock, count - k0);
     // 1. within the support, padded to whole vectors with copies of the
@@ -289,7 +293,8 @@ template <class Kern, bool AV, bool FreeSlip>
     // 2. the pair terms in SIMD lanes (those of the scalar loop this
     // replaced, in its order; i's sums as lane sums: round-off)
     double a0 = 0, a1 = 0, a2 = 0, dr = 0, pav = 0, pwall = 0;
-#pragma omp simd simdlen(kPairLanes) reduction(+ : a0, a1, a2, dr, pav, pwall)
+    double l0 = 0, l1 = 0, l2 = 0, l3 = 0, l4 = 0, l5 = 0, l6 = 0, l7 = 0, l8 = 0;
+#pragma omp simd simdlen(kPairLanes) reduction(+ : a0, a1, a2, dr, pav, pwall, l0, l1, l2, l3, l4, l5, l6, l7, l8)
     for (int k = 0; k < n_padded; ++k) {
       const int j = jj[k];
       const int w = j - nm;
@@ -327,13 +332,11 @@ template <class Kern, bool AV, bool FreeSlip>
       pwall += m * ((fix * (pi.v[0] - u0) + fiy * (pi.v[1] - u1) + fiz * (pi.v[2] - u2)) + (fwx * pi.v[0] + fwy * pi.v[1] + fwz * pi.v[2]));
       dr += m * ug;
       bdr[k] = m * ug;
-      bc[k] = m * einv[j];
-      bu[0][k] = u0; bu[1][k] = u1; bu[2][k] = u2;
-      bg[0][k] = g0; bg[1][k] = g1; bg[2][k] = g2;
+      const double c = m * einv[j];
+      l0 -= c * u0 * g0; l1 -= c * u0 * g1; l2 -= c * u0 * g2;
+      l3 -= c * u1 * g0; l4 -= c * u1 * g1; l5 -= c * u1 * g2;
+      l6 -= c * u2 * g0; l7 -= c * u2 * g1; l8 -= c * u2 * g2;
     }
-    // 2b. i's velocity gradient in lanes of its own (as material_pairs)
-    double l0 = 0, l1 = 0, l2 = 0, l3 = 0, l4 = 0, l5 = 0, l6 = 0, l7 = 0, l8 = 0;
-    velocity_gradient_lanes(n_padded, bc, bu, bg, l0, l1, l2, l3, l4, l5, l6, l7, l8);
     ri.a[0] += a0; ri.a[1] += a1; ri.a[2] += a2;
     wax += a0;  // the cylinder's horizontal force on i: all of i's wall-pair force
     way += a1;

@@ -120,31 +120,6 @@ inline void add_velocity_gradient(double* L, double c, const double u[3], const 
 // kPairBlock neighbours and SIMD vectors of kPairLanes.
 constexpr int kPairBlock = 64, kPairLanes = 8;
 
-// Their pass 2b: i's velocity gradient sum -c_k u_k (x) g_k over a block of
-// n_padded pair terms (c = m_j / rho_j, u = v_i - v_j, g = grad_i W),
-// stored by pass 2, in kPairLanes lanes; the same lane sums as when pass 2
-// summed them itself, so the same bits. Kept out of pass 2 because its nine
-// sums (18 vector registers at 8 lanes) with pass 2's own had spilled to the
-// stack: 3.8 % fewer seconds a step on the paper a = 2.0 column, one thread
-// (material pairs only).
-[[gnu::always_inline]] inline void velocity_gradient_lanes(int n_padded, const double* bc,
-                                                           const double (*bu)[kPairBlock + kPairLanes],
-                                                           const double (*bg)[kPairBlock + kPairLanes], double& l0,
-                                                           double& l1, double& l2, double& l3, double& l4,
-                                                           double& l5, double& l6, double& l7, double& l8) {
-  double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0, s7 = 0, s8 = 0;
-#pragma omp simd simdlen(kPairLanes) reduction(+ : s0, s1, s2, s3, s4, s5, s6, s7, s8)
-  for (int k = 0; k < n_padded; ++k) {
-    const double c = bc[k];
-    const double u0 = bu[0][k], u1 = bu[1][k], u2 = bu[2][k];
-    const double g0 = bg[0][k], g1 = bg[1][k], g2 = bg[2][k];
-    s0 -= c * u0 * g0; s1 -= c * u0 * g1; s2 -= c * u0 * g2;
-    s3 -= c * u1 * g0; s4 -= c * u1 * g1; s5 -= c * u1 * g2;
-    s6 -= c * u2 * g0; s7 -= c * u2 * g1; s8 -= c * u2 * g2;
-  }
-  l0 = s0; l1 = s1; l2 = s2; l3 = s3; l4 = s4; l5 = s5; l6 = s6; l7 = s7; l8 = s8;
-}
-
 // Their first pass: of the neighbours nb[0, count) (count <= kPairBlock),
 // those whose positions (pos, three per particle) are within the squared
 // support supp2 of (xi, yi, zi), in list order, into jj; returns their
@@ -245,10 +220,22 @@ template <class Kern, bool AV, bool AS>
       bdr[k] = m * ug;
       if constexpr (AS) br[k] = r;
     }
-    // 2b. i's velocity gradient from the block's terms, in lanes of its own
-    // (fewer sums live in pass 2: its 14 had spilled to the stack)
+    // 2b. i's velocity gradient from the block's terms, in lanes of its own:
+    // the same lane sums as in pass 2, so the same bits, with 9 fewer sums
+    // live there (its 14, two 256-bit registers each at 8 lanes, had
+    // spilled to the stack): 4 % fewer seconds a step on the paper a = 2.0
+    // column, one thread. (Written here: the same loop as an always-inline
+    // function of its own was laid out by GCC 12 5 % slower than before.)
     double l0 = 0, l1 = 0, l2 = 0, l3 = 0, l4 = 0, l5 = 0, l6 = 0, l7 = 0, l8 = 0;
-    velocity_gradient_lanes(n_padded, bc, bu, bg, l0, l1, l2, l3, l4, l5, l6, l7, l8);
+#pragma omp simd simdlen(kPairLanes) reduction(+ : l0, l1, l2, l3, l4, l5, l6, l7, l8)
+    for (int k = 0; k < n_padded; ++k) {
+      const double c = bc[k];
+      const double u0 = bu[0][k], u1 = bu[1][k], u2 = bu[2][k];
+      const double g0 = bg[0][k], g1 = bg[1][k], g2 = bg[2][k];
+      l0 -= c * u0 * g0; l1 -= c * u0 * g1; l2 -= c * u0 * g2;
+      l3 -= c * u1 * g0; l4 -= c * u1 * g1; l5 -= c * u1 * g2;
+      l6 -= c * u2 * g0; l7 -= c * u2 * g1; l8 -= c * u2 * g2;
+    }
     ri.a[0] += a0; ri.a[1] += a1; ri.a[2] += a2;
     ri.dr += dr;
     ri.l[0] += l0; ri.l[1] += l1; ri.l[2] += l2;
