@@ -35,6 +35,7 @@
 
 #include "sph/coulomb_friction.hpp"
 #include "sph/material_interaction_Bui2008.hpp"
+#include "sph/thread_share.hpp"
 
 namespace sph {
 
@@ -110,8 +111,8 @@ class DynamicBoundaryCrespo2007 {
   }
 
   // Positions, velocities and outward normals at time t.
-  // Thread u of T writes the ring columns [nc u / T, nc (u + 1) / T) (nc
-  // columns of nz_ levels, ring-major: layer by layer, then by angle). Only
+  // Thread u of T writes its even share of the nc ring columns (each of nz_
+  // levels, ring-major: layer by layer, then by angle). Only
   // x and y change with time (the rings widen at a constant speed); the
   // rest is written when all (after the rings or the arrays changed): the
   // stores of the nine values were 2.5 % of a step on two threads.
@@ -119,7 +120,8 @@ class DynamicBoundaryCrespo2007 {
     const double r = radius(t);
     long ring = 0;
     const long nc = static_cast<long>(cs_.size() / 2);
-    const long cb = nc * u / T, ce = nc * (u + 1) / T;
+    const ThreadShare cs = even_share(nc, T, u);
+    const long cb = cs.b, ce = cs.e;
     for (int l = 0; l < p_.layers; ++l) {
       const double R = r + (l + 0.5) * p_.dx;
       const long n = static_cast<long>(theta_[l].size());
@@ -156,11 +158,11 @@ class DynamicBoundaryCrespo2007 {
   // The wall particles' part of a stage's extras: density rho, 1/rho and
   // q = -p/rho^2 (the isotropic stress term of the pair), of the full-step
   // or the half-step densities.
-  // (thread u of T: the particles [n u / T, n (u + 1) / T))
+  // (thread u of T: its even share of the wall particles)
   void pair_state(bool half, int T, int u, double* rho, double* inv_rho, double* q) const {
     const std::vector<double>& wr = half ? rho_half_ : rho_;
-    const long nw = static_cast<long>(wr.size());
-    for (long w = nw * u / T; w < nw * (u + 1) / T; ++w) {
+    const ThreadShare ws = even_share(static_cast<long>(wr.size()), T, u);
+    for (long w = ws.b; w < ws.e; ++w) {
       const double r = wr[w];
       rho[w] = r;
       inv_rho[w] = 1.0 / r;
@@ -262,7 +264,7 @@ class DynamicBoundaryCrespo2007 {
 // then the pair terms in SIMD lanes, then the scatter into wdrho): 3.5 %
 // fewer seconds a step on the paper a = 2.0 column (one thread). i's
 // velocity-gradient sums stay in pass 2 here: taken in lanes of their own
-// (velocity_gradient_lanes, as the material pairs do) they were 2.5 %
+// (as the material pairs' pass 2b does) they were 2.5 %
 // faster but not the same bits, and that round-off alone moved the runout
 // of tests/python/test_sph_resolution.py at r_i/dx = 8 by 0.9 %, past its
 // 2 % bound between r_i/dx = 8 and 10 (docs/results/speed.md).

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sph/ghost_base_Bui2008.hpp"  // base repulsion, base friction, base safety net
+#include "sph/thread_share.hpp"
 
 namespace sph {
 
@@ -162,10 +163,9 @@ struct PredictorCorrector {
 #pragma omp parallel num_threads(T)
     {
       const int t = omp_get_thread_num();
-      const long n = static_cast<long>(s.n);
-      const long b = n * t / T, e = n * (t + 1) / T;
+      const ThreadShare share = even_share(static_cast<long>(s.n), T, t);
       StepTallies tl;
-      for (long i = b; i < e; ++i) {
+      for (long i = share.b; i < share.e; ++i) {
         double a[3];
         acceleration(c.p, s, r, i, dt, predictor, a, tl);
         if (predictor) predict(c, s, r, i, dt, a);

@@ -10,17 +10,9 @@
 #include "sph/kernel_cubic_spline.hpp"
 #include "sph/kernel_wendland_c2.hpp"
 #include "sph/material_interaction_Bui2008.hpp"
+#include "sph/thread_share.hpp"
 
 namespace sph {
-
-namespace {
-
-inline void thread_range(long n, int T, int t, long& b, long& e) {
-  b = n * t / T;
-  e = n * (t + 1) / T;
-}
-
-}  // namespace
 
 // One stage's rates: for every material particle the material pairs
 // (material_interaction_Bui2008.hpp), the mirror pairs of the base
@@ -115,48 +107,31 @@ struct RatesKernel {
 
   // Sums the threads' buffers into thread 0's, in thread order, on the rows
   // of thread t's range (and the thread's even share of the wall
-  // particles). A row outside thread u's written rows counts as +0, as its
-  // zeroed row did when every buffer was cleared whole (the same bits); a
-  // row outside thread 0's own is assigned, not added to.
+  // particles): a row takes the buffers of the threads whose pairs wrote it
+  // (range[u] <= i < rows_end[u]). The others' rows, not cleared, are left
+  // out; when every buffer was cleared whole they added +0, which changes
+  // no sum here (a sum of the pair terms from +0 is never -0), so the bits
+  // are the same.
   static void reduce(const PairLists& pl, int T, std::size_t nw, int t, StageRates& r) {
     double* acc0 = r.acc[0].data();
     double* drho0 = r.drho[0].data();
     double* L0 = r.L[0].data();
     for (long i = pl.range[t]; i < pl.range[t + 1]; ++i) {
-      const bool own0 = i < pl.rows_end[0];  // i >= range[0] = 0
-      double a0 = own0 ? acc0[3 * i] : 0.0, a1 = own0 ? acc0[3 * i + 1] : 0.0, a2 = own0 ? acc0[3 * i + 2] : 0.0;
-      double d = own0 ? drho0[i] : 0.0;
-      double l[9];
-      for (int c = 0; c < 9; ++c) l[c] = own0 ? L0[9 * i + c] : 0.0;
-      for (int u = 1; u < T; ++u) {
-        if (i >= pl.range[u] && i < pl.rows_end[u]) {
-          const double* a = r.acc[u].data();
-          const double* du = r.drho[u].data();
-          const double* lu = r.L[u].data();
-          a0 += a[3 * i];
-          a1 += a[3 * i + 1];
-          a2 += a[3 * i + 2];
-          d += du[i];
-          for (int c = 0; c < 9; ++c) l[c] += lu[9 * i + c];
-        } else {
-          a0 += 0.0;
-          a1 += 0.0;
-          a2 += 0.0;
-          d += 0.0;
-          for (int c = 0; c < 9; ++c) l[c] += 0.0;
-        }
+      double a[3] = {0, 0, 0}, d = 0, l[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+      for (int u = 0; u < T; ++u) {
+        if (i < pl.range[u] || i >= pl.rows_end[u]) continue;
+        for (int c = 0; c < 3; ++c) a[c] += r.acc[u][3 * i + c];
+        d += r.drho[u][i];
+        for (int c = 0; c < 9; ++c) l[c] += r.L[u][9 * i + c];
       }
-      acc0[3 * i] = a0;
-      acc0[3 * i + 1] = a1;
-      acc0[3 * i + 2] = a2;
+      for (int c = 0; c < 3; ++c) acc0[3 * i + c] = a[c];
       drho0[i] = d;
       for (int c = 0; c < 9; ++c) L0[9 * i + c] = l[c];
     }
     if constexpr (Wall) {
-      long wb, we;
-      thread_range(static_cast<long>(nw), T, t, wb, we);
+      const ThreadShare ws = even_share(static_cast<long>(nw), T, t);
       double* w0 = r.wdrho[0].data();
-      for (long w = wb; w < we; ++w)
+      for (long w = ws.b; w < ws.e; ++w)
         for (int u = 1; u < T; ++u) w0[w] += r.wdrho[u][w];
     }
   }
@@ -170,9 +145,8 @@ struct RatesKernel {
 #pragma omp parallel num_threads(T)
     {
       const int t = omp_get_thread_num();
-      long b, e;
-      thread_range(static_cast<long>(s.n), T, t, b, e);
-      prepare(c, s, pl, x.nw, half, t, b, e, r);
+      const ThreadShare share = even_share(static_cast<long>(s.n), T, t);
+      prepare(c, s, pl, x.nw, half, t, share.b, share.e, r);
 #pragma omp barrier
       pairs(c, pl, v, kern, t, r);
 #pragma omp barrier

@@ -14,6 +14,7 @@
 
 #include "sph/kernel_cubic_spline.hpp"
 #include "sph/kernel_wendland_c2.hpp"
+#include "sph/thread_share.hpp"
 
 namespace sph {
 
@@ -173,7 +174,8 @@ void Solver::refresh_extras(double t, bool half, bool all) {
   {
     const int T = omp_get_num_threads(), u = omp_get_thread_num();
     if (mirrors) {
-      const long b = nm * u / T, e = nm * (u + 1) / T;
+      const ThreadShare ms = even_share(nm, T, u);
+      const long b = ms.b, e = ms.e;
       ghosts_.refresh(b, e, ex.msrc.data(), ex.mxf.data(), s.x(half).data(), s.v(half).data(),
                       s.density(half).data(), s.stress(half).data(), ex.pos.data(), ex.vel.data(), ex.rho.data(),
                       ex.sig.data());
