@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 #include "fix_nve_sphere_lanes.h"
 
-#include <cstring>
 #include <string>
 #include <vector>
 
 #include "atom.h"
-#include "domain.h"
 #include "engine_api.h"
 #include "error.h"
 #include "force.h"
+#include "lanes_fix.h"
 #include "update.h"
 
 namespace LAMMPS_NS {
@@ -71,12 +70,7 @@ FixNVESphereLanes::FixNVESphereLanes(LAMMPS* lmp, int narg, char** arg) : Fix(lm
 int FixNVESphereLanes::setmask() { return FixConst::INITIAL_INTEGRATE | FixConst::FINAL_INTEGRATE; }
 
 void FixNVESphereLanes::init() {
-  // (no respa levels: under run_style respa a fix without them would leave
-  // the grains where they are)
-  if (std::strstr(update->integrate_style, "respa"))
-    error->all(FLERR, "fix nve/sphere/lanes: run_style respa is not supported (use fix nve/sphere)");
-  if (domain->dimension != 3)
-    error->all(FLERR, "fix nve/sphere/lanes: 3-d spheres only (dimension is 2: use fix nve/sphere, whose discs it does not integrate)");
+  collapse::engine::require_verlet_3d(lmp, "nve/sphere/lanes", "nve/sphere");
   const double* radius = atom->radius;
   const int* mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++)

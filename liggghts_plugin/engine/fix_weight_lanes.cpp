@@ -5,10 +5,9 @@
 #include <cstring>
 
 #include "atom.h"
-#include "domain.h"
 #include "engine_api.h"
 #include "error.h"
-#include "update.h"
+#include "lanes_fix.h"
 
 namespace LAMMPS_NS {
 
@@ -30,11 +29,7 @@ FixWeightLanes::FixWeightLanes(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, nar
 
 int FixWeightLanes::setmask() { return FixConst::POST_FORCE; }
 
-void FixWeightLanes::init() {
-  if (std::strstr(update->integrate_style, "respa"))
-    error->all(FLERR, "fix weight/lanes: run_style respa is not supported (use fix gravity)");
-  if (domain->dimension != 3) error->all(FLERR, "fix weight/lanes: 3-d only (dimension is 2: use fix gravity)");
-}
+void FixWeightLanes::init() { collapse::engine::require_verlet_3d(lmp, "weight/lanes", "gravity"); }
 
 void FixWeightLanes::setup(int vflag) { post_force(vflag); }
 

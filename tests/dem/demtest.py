@@ -106,9 +106,14 @@ def colliding_mixture(d=1e-3, rho=2650.0, kn=1000.0, kt=800.0, e=0.75, mu=0.445)
     lattice with pseudo-random velocities, collide in a periodic box with
     the project's pair (friction gives them spins); atoms 1 - 20 form the
     group `few`, the others `rest`. The step: t_c / 50 of two type-1
-    spheres. (script, dt); the caller adds its fixes, thermo and run. Used
-    by the tests that compare a project fix with the engine's own to the
-    bit (nve/sphere/lanes, weight/lanes)."""
+    spheres. The observables the comparisons print are defined too: the
+    kinetic and rotational energies, the centre of mass (v_xc, v_zc) and
+    its velocity (v_vc), atom 3's x and vz (in `few`) and atom 50's x and
+    vz (in `rest`), whose thermo columns are MIXTURE_COLUMNS. (script,
+    dt); the caller adds its fixes, its thermo_style (step, then
+    MIXTURE_THERMO and its own) and run. Used by the tests that compare a
+    project fix with the engine's own to the bit (nve/sphere/lanes,
+    weight/lanes)."""
     m = sphere_mass(d, rho)
     dt = contact_time(m / 2, kn, gamma_n(m / 2, kn, e)) / 50
     pair = (f"pair_style gran/lsd kn {kn} kt {kt} e {e} mu {mu}\n" if LAMMPS else
@@ -134,7 +139,18 @@ timestep {dt!r}
 group few id <> 1 20
 group rest subtract all few
 compute erot all erotate/sphere
+variable xc equal xcm(all,x)
+variable zc equal xcm(all,z)
+variable vc equal vcm(all,z)
+variable x3 equal x[3]
+variable vz3 equal vz[3]
+variable x50 equal x[50]
+variable vz50 equal vz[50]
 """, dt
+
+
+MIXTURE_COLUMNS = ["KinEng", "c_erot", "v_xc", "v_zc", "v_vc", "v_x3", "v_vz3", "v_x50", "v_vz50"]
+MIXTURE_THERMO = "ke c_erot v_xc v_zc v_vc v_x3 v_vz3 v_x50 v_vz50"
 
 
 def jiggled_block(nx, d, rho, seed=7):

@@ -20,14 +20,8 @@ def run(integrator):
     script = scene + f"""
 fix grav all gravity 9.81 vector 0 0 -1
 fix integr rest {integrator}
-variable xc equal xcm(all,x)
-variable zc equal xcm(all,z)
-variable vc equal vcm(all,z)
-variable x3 equal x[3]
 variable z3 equal z[3]
-variable x50 equal x[50]
-variable vz50 equal vz[50]
-thermo_style custom step ke c_erot v_xc v_zc v_vc v_x3 v_z3 v_x50 v_vz50
+thermo_style custom step {T.MIXTURE_THERMO} v_z3
 thermo_modify format float %.17g
 thermo 100
 run 2000
@@ -38,7 +32,7 @@ run 2000
 stock = run("nve/sphere")
 lanes = run("nve/sphere/lanes")
 fails = []
-cols = ["KinEng", "c_erot", "v_xc", "v_zc", "v_vc", "v_x3", "v_z3", "v_x50", "v_vz50"]
+cols = T.MIXTURE_COLUMNS + ["v_z3"]
 for c in cols:
     a, b = np.asarray(stock[c]), np.asarray(lanes[c])
     T.check("rows of " + c, float(len(b)), float(len(a)), 0.0, fails)

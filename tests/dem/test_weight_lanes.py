@@ -21,16 +21,9 @@ def run(style, direction):
     script = scene + f"""
 fix grav rest {style} 9.81 vector {direction}
 fix integr all nve/sphere
-variable xc equal xcm(all,x)
-variable zc equal xcm(all,z)
-variable vc equal vcm(all,z)
-variable x3 equal x[3]
-variable vz3 equal vz[3]
-variable x50 equal x[50]
-variable vz50 equal vz[50]
 variable mh equal mass(rest)
 variable ma equal mass(all)
-thermo_style custom step ke c_erot v_xc v_zc v_vc v_x3 v_vz3 v_x50 v_vz50 f_grav v_mh v_ma
+thermo_style custom step {T.MIXTURE_THERMO} f_grav v_mh v_ma
 thermo_modify format float %.17g
 thermo 100
 run 2000
@@ -39,7 +32,7 @@ run 2000
 
 
 fails = []
-cols = ["KinEng", "c_erot", "v_xc", "v_zc", "v_vc", "v_x3", "v_vz3", "v_x50", "v_vz50", "f_grav"]
+cols = T.MIXTURE_COLUMNS + ["f_grav"]
 for direction in ("0 0 -1", "0.3 -0.2 -1"):
     stock, dt = run("gravity", direction)
     lanes, _ = run("weight/lanes", direction)
