@@ -263,11 +263,11 @@ class DynamicBoundaryCrespo2007 {
 // Vectorised across the wall particles as material_pairs is (within_support,
 // then the pair terms in SIMD lanes, then the scatter into wdrho): 3.5 %
 // fewer seconds a step on the paper a = 2.0 column (one thread). i's
-// velocity-gradient sums stay in pass 2 here: taken in lanes of their own
-// (as the material pairs' pass 2b does) they were 2.5 %
-// faster but not the same bits, and that round-off alone moved the runout
-// of tests/python/test_sph_resolution.py at r_i/dx = 8 by 0.9 %, past its
-// 2 % bound between r_i/dx = 8 and 10 (docs/results/speed.md).
+// velocity-gradient sums are taken in lanes of their own (pass 2b, as the
+// material pairs'): 3.5 % fewer seconds a step again; unlike the
+// material's, not the same bits as the sums in pass 2 (why, not found), a
+// round-off change inside the realisation noise that
+// tests/python/test_sph_resolution.py measures (docs/results/speed.md).
 template <class Kern, bool AV, bool FreeSlip>
 [[gnu::always_inline]] inline void wall_pairs(const Kern kern, const ArtificialViscosityMonaghan1992 av, const StageView s,
                        const ParticleI pi, const int* nb, int count, RatesI& ri, double* wdrho, StagePowers& pw,
@@ -284,7 +284,8 @@ template <class Kern, bool AV, bool FreeSlip>
   const int nm = static_cast<int>(s.nm);
   const double supp2 = s.supp2;
   int jj[kPairBlock + kPairLanes];
-  double bdr[kPairBlock + kPairLanes];
+  double bdr[kPairBlock + kPairLanes], bc[kPairBlock + kPairLanes];
+  double bu[3][kPairBlock + kPairLanes], bg[3][kPairBlock + kPairLanes];
   for (int k0 = 0; k0 < count; k0 += kPairBlock) {
     const int kn = std::min(kPairBlock, count - k0);
     // 1. within the support, padded to whole vectors with copies of the
@@ -295,8 +296,7 @@ template <class Kern, bool AV, bool FreeSlip>
     // 2. the pair terms in SIMD lanes (those of the scalar loop this
     // replaced, in its order; i's sums as lane sums: round-off)
     double a0 = 0, a1 = 0, a2 = 0, dr = 0, pav = 0, pwall = 0;
-    double l0 = 0, l1 = 0, l2 = 0, l3 = 0, l4 = 0, l5 = 0, l6 = 0, l7 = 0, l8 = 0;
-#pragma omp simd simdlen(kPairLanes) reduction(+ : a0, a1, a2, dr, pav, pwall, l0, l1, l2, l3, l4, l5, l6, l7, l8)
+#pragma omp simd simdlen(kPairLanes) reduction(+ : a0, a1, a2, dr, pav, pwall)
     for (int k = 0; k < n_padded; ++k) {
       const int j = jj[k];
       const int w = j - nm;
@@ -334,7 +334,18 @@ template <class Kern, bool AV, bool FreeSlip>
       pwall += m * ((fix * (pi.v[0] - u0) + fiy * (pi.v[1] - u1) + fiz * (pi.v[2] - u2)) + (fwx * pi.v[0] + fwy * pi.v[1] + fwz * pi.v[2]));
       dr += m * ug;
       bdr[k] = m * ug;
-      const double c = m * einv[j];
+      bc[k] = m * einv[j];
+      bu[0][k] = u0; bu[1][k] = u1; bu[2][k] = u2;
+      bg[0][k] = g0; bg[1][k] = g1; bg[2][k] = g2;
+    }
+    // 2b. i's velocity gradient in lanes of its own, as material_pairs'
+    // pass 2b (written here for the same reason)
+    double l0 = 0, l1 = 0, l2 = 0, l3 = 0, l4 = 0, l5 = 0, l6 = 0, l7 = 0, l8 = 0;
+#pragma omp simd simdlen(kPairLanes) reduction(+ : l0, l1, l2, l3, l4, l5, l6, l7, l8)
+    for (int k = 0; k < n_padded; ++k) {
+      const double c = bc[k];
+      const double u0 = bu[0][k], u1 = bu[1][k], u2 = bu[2][k];
+      const double g0 = bg[0][k], g1 = bg[1][k], g2 = bg[2][k];
       l0 -= c * u0 * g0; l1 -= c * u0 * g1; l2 -= c * u0 * g2;
       l3 -= c * u1 * g0; l4 -= c * u1 * g1; l5 -= c * u1 * g2;
       l6 -= c * u2 * g0; l7 -= c * u2 * g1; l8 -= c * u2 * g2;

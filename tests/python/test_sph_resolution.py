@@ -14,10 +14,34 @@ out along the thin tail as dx fell) (r_i/dx: r_f/r_i, dE/E_pi):
 10: 1.649, 0.563. With the common threshold t_r = max(d_p, dx) (the demo's
 d_p = 0.95 mm at every rung here), the wall friction and the P-wave sound
 speed: r_f/r_i 1.512, 1.515, 1.537 at r_i/dx = 6, 8, 10. The runout is
-then resolution-independent to within the noise of the lattice sampling
-(0.2 % and 1.5 % between rungs), so "differences shrink" is no longer a
-test of it: the two finest rungs must agree within 2 %. Dissipation still
-converges from above the noise: its differences must shrink.
+then resolution-independent to within a few per cent, and "differences
+shrink" is no longer a test of it.
+
+What one run of a rung is worth, measured 2026-12-24 (eight realisations
+of each rung: the runs on 1, 2, 3 and 4 threads, whose rate rows are
+summed in another order, of the code before and after the wall pairs'
+velocity gradient went into lanes of its own; the physics is the same,
+the round-off is not). Mean, standard deviation over the eight:
+
+| metric | r_i/dx = 6 | 8 | 10 | 8 - 6 | 10 - 8 |
+|---|---|---|---|---|---|
+| r_f / r_i | 1.5155, 0.27 % | 1.5076, 0.50 % | 1.5306, 0.37 % | -0.52 +- 0.55 % | +1.50 +- 0.44 % |
+| r_99 / r_i | 1.4923, 0.12 % | 1.5977, 0.22 % | 1.6490, 0.13 % | +6.39 +- 0.27 % | +3.11 +- 0.26 % |
+| dE / E_pi | 0.5570, 0.05 % | 0.5701, 0.07 % | 0.5708, 0.06 % | +2.29 +- 0.12 % | +0.12 +- 0.12 % |
+
+(differences relative to the r_i/dx = 10 value of the same realisation.)
+The runout at its threshold moves by 0.4 % from one realisation to
+another (the outermost crossing of a thin tail), as much as it moves
+between rungs: the old bound, the two finest rungs within 2 %, failed two
+of the eight realisations (2.13 %, 2.05 %) with nothing changed but the
+order of the sums. So the runout's rungs are bounded by what they measure,
+each neighbouring pair within 3 % (the mean plus three standard
+deviations of either difference is under 2.8 %); the runout with a dx
+threshold that this test was written against moved 9 % from r_i/dx = 6 to
+8 and fails it. What converges above the noise is tested for converging:
+the differences of r_99 (the radius of 99 % of the mass, no threshold)
+and of dE/E_pi must shrink (6.4 -> 3.1 % and 2.3 -> 0.1 %, each by more
+than ten of its standard deviations).
 """
 import os
 import subprocess
@@ -54,7 +78,10 @@ def test_runout_and_dissipation_converge(bin_dir, tmp_path):
         assert x["status"] == "completed" and x["settled"] == 1
     m = m[::-1]  # coarse to fine
     rf = [x["rf_over_ri"] for x in m]
+    r99 = [x["r99_over_ri"] for x in m]
     dE = [x["dE_over_Epi"] for x in m]
-    print("r_f/r_i", rf, "dE/E_pi", dE)
-    assert abs(rf[2] - rf[1]) < 0.02 * rf[2], f"runout at r_i/dx = 8 and 10 more than 2 % apart: {rf}"
+    print("r_f/r_i", rf, "r_99/r_i", r99, "dE/E_pi", dE)
+    for k, (a, b) in enumerate(((6, 8), (8, 10))):
+        assert abs(rf[k + 1] - rf[k]) < 0.03 * rf[2], f"runout at r_i/dx = {a} and {b} more than 3 % apart: {rf}"
+    assert abs(r99[2] - r99[1]) < abs(r99[1] - r99[0]), f"r_99 differences do not shrink: {r99}"
     assert abs(dE[2] - dE[1]) < abs(dE[1] - dE[0]), f"dissipation differences do not shrink: {dE}"
