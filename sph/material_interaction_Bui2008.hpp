@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "sph/artificial_stress_Gray2001.hpp"
 #include "sph/artificial_viscosity_Monaghan1992.hpp"
@@ -113,6 +114,24 @@ inline void add_velocity_gradient(double* L, double c, const double u[3], const 
   L[0] -= c * u[0] * g[0]; L[1] -= c * u[0] * g[1]; L[2] -= c * u[0] * g[2];
   L[3] -= c * u[1] * g[0]; L[4] -= c * u[1] * g[1]; L[5] -= c * u[1] * g[2];
   L[6] -= c * u[2] * g[0]; L[7] -= c * u[2] * g[1]; L[8] -= c * u[2] * g[2];
+}
+
+// The same for a row of j's buffer in the scatter of material_pairs (pass
+// 3), in two 4-lane vectors and one scalar: the same operations on every
+// element (c u_a, then its product with g_b subtracted), so the same bits.
+inline void add_velocity_gradient_row(double* L, double c, const double u[3], const double g[3]) {
+  typedef double v4 __attribute__((vector_size(32)));
+  const double cu0 = c * u[0], cu1 = c * u[1], cu2 = c * u[2];
+  const v4 U0 = {cu0, cu0, cu0, cu1}, G0 = {g[0], g[1], g[2], g[0]};
+  const v4 U1 = {cu1, cu1, cu2, cu2}, G1 = {g[1], g[2], g[0], g[1]};
+  v4 L0, L1;
+  std::memcpy(&L0, L, sizeof L0);
+  std::memcpy(&L1, L + 4, sizeof L1);
+  L0 -= U0 * G0;
+  L1 -= U1 * G1;
+  std::memcpy(L, &L0, sizeof L0);
+  std::memcpy(L + 4, &L1, sizeof L1);
+  L[8] -= cu2 * g[2];
 }
 
 // The vectorised pair loops (material_pairs, and wall_pairs of
@@ -261,7 +280,7 @@ template <class Kern, bool AV, bool AS>
       }
       for (int d = 0; d < 3; ++d) acc[3 * j + d] -= f[d];
       drho[j] += bdr[k];
-      add_velocity_gradient(L + 9 * j, mi, u, g);
+      add_velocity_gradient_row(L + 9 * j, mi, u, g);
     }
   }
 }
