@@ -118,7 +118,12 @@ inline void add_velocity_gradient(double* L, double c, const double u[3], const 
 
 // The same for a row of j's buffer in the scatter of material_pairs (pass
 // 3), in two 4-lane vectors and one scalar: the same operations on every
-// element (c u_a, then its product with g_b subtracted), so the same bits.
+// element (c u_a, then its product with g_b subtracted), so the same bits
+// (tests/sph/test_methods.cpp). The pair loop's file is compiled without SLP
+// vectorization, so this is written out: 4.6 % fewer seconds a step on the
+// paper a = 2.0 column than element by element. The element-wise form stays
+// for sums that live in registers (the mirror pairs' ri.l: 1.7 % slower
+// through this one).
 inline void add_velocity_gradient_row(double* L, double c, const double u[3], const double g[3]) {
   typedef double v4 __attribute__((vector_size(32)));
   const double cu0 = c * u[0], cu1 = c * u[1], cu2 = c * u[2];

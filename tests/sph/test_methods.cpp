@@ -10,6 +10,7 @@
 
 #include "sph/integrator_predictor_corrector.hpp"
 #include "sph/kernel_cubic_spline.hpp"
+#include "sph/material_interaction_Bui2008.hpp"
 #include "sph/pair_loop.hpp"
 
 namespace {
@@ -66,6 +67,18 @@ sph::StageRates rates(std::size_t n, int T) {
 }
 
 }  // namespace
+
+// The velocity gradient's row update in vector lanes (the scatter's) is the
+// element-wise one to the bit: the same product subtracted from each entry.
+TEST(PairTerms, VelocityGradientRowIsElementWise) {
+  const double u[3] = {0.3, -1.7e-3, 2.9}, g[3] = {-41.3, 7.77, 0.0123}, c = 0.61;
+  double a[9], b[9];
+  for (int k = 0; k < 9; ++k) a[k] = b[k] = 0.1 * (k + 1) - 0.37;
+  sph::add_velocity_gradient(a, c, u, g);
+  sph::add_velocity_gradient_row(b, c, u, g);
+  for (int k = 0; k < 9; ++k) EXPECT_EQ(a[k], b[k]) << "entry " << k;
+  EXPECT_NE(a[5], 0.1 * 6 - 0.37);  // and it did subtract something
+}
 
 // Two particles under isotropic pressure P, a distance dx apart on x, at
 // rest: dv_0/dt = m (-2P/rho^2) grad_0 W_01 (seed Eq. 2, no viscosity at
