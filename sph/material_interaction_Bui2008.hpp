@@ -172,7 +172,9 @@ constexpr int kPairBlock = 64, kPairLanes = 8;
 //      block, so they are summed in another order than pair by pair: the
 //      results differ from a scalar loop's in round-off);
 //   3. j's rows, one neighbour after the other (a scatter: the rows of a
-//      block are distinct, but scattered stores do not vectorise well).
+//      block are distinct, but scattered stores do not vectorise well
+//      across neighbours; within a row, j's nine velocity-gradient entries
+//      are updated in vector lanes, add_velocity_gradient_row).
 // Measured on the paper a = 2.0 column (one thread, 2026-12-21): 7 % fewer
 // seconds a step than the scalar loop; gathers (-mtune-ctrl=use_gather)
 // were 7 % slower than the compiler's element-wise loads, and copying j's
