@@ -29,7 +29,9 @@ the round-off is not). Mean, standard deviation over the eight:
 | r_99 / r_i | 1.4923, 0.12 % | 1.5977, 0.22 % | 1.6490, 0.13 % | +6.39 +- 0.27 % | +3.11 +- 0.26 % |
 | dE / E_pi | 0.5570, 0.05 % | 0.5701, 0.07 % | 0.5708, 0.06 % | +2.29 +- 0.12 % | +0.12 +- 0.12 % |
 
-(differences relative to the r_i/dx = 10 value of the same realisation.)
+(differences relative to the r_i/dx = 10 value of the same realisation;
+each realisation is this test's three cases run with `sph ... --threads T`
+and OMP_NUM_THREADS=T, T = 1 to 4, about 5 min on the two cores.)
 The runout at its threshold moves by 0.4 % from one realisation to
 another (the outermost crossing of a thin tail), as much as it moves
 between rungs: the old bound, the two finest rungs within 2 %, failed two
