@@ -264,7 +264,7 @@ class DynamicBoundaryCrespo2007 {
 // then the pair terms in SIMD lanes, then the scatter into wdrho): 3.5 %
 // fewer seconds a step on the paper a = 2.0 column (one thread). i's
 // velocity-gradient sums are taken in lanes of their own (pass 2b, as the
-// material pairs'): 3.5 % fewer seconds a step again; unlike the
+// material pairs'): 3.8 % fewer seconds a step again; unlike the
 // material's, not the same bits as the sums in pass 2 (why, not found), a
 // round-off change inside the realisation noise that
 // tests/python/test_sph_resolution.py measures (docs/results/speed.md).
