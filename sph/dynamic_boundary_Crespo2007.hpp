@@ -338,8 +338,8 @@ template <class Kern, bool AV, bool FreeSlip>
       bu[0][k] = u0; bu[1][k] = u1; bu[2][k] = u2;
       bg[0][k] = g0; bg[1][k] = g1; bg[2][k] = g2;
     }
-    // 2b. i's velocity gradient in lanes of its own, as material_pairs'
-    // pass 2b (written here for the same reason)
+    // 2b. i's velocity gradient in lanes of its own: material_pairs' pass
+    // 2b, written out again here (as one shared function, 2.5 % slower)
     double l0 = 0, l1 = 0, l2 = 0, l3 = 0, l4 = 0, l5 = 0, l6 = 0, l7 = 0, l8 = 0;
 #pragma omp simd simdlen(kPairLanes) reduction(+ : l0, l1, l2, l3, l4, l5, l6, l7, l8)
     for (int k = 0; k < n_padded; ++k) {

@@ -250,8 +250,10 @@ template <class Kern, bool AV, bool AS>
     // the same lane sums as in pass 2, so the same bits, with 9 fewer sums
     // live there (its 14, two 256-bit registers each at 8 lanes, had
     // spilled to the stack): 4 % fewer seconds a step on the paper a = 2.0
-    // column, one thread. (Written here: the same loop as an always-inline
-    // function of its own was laid out by GCC 12 5 % slower than before.)
+    // column, one thread. (Written here and again in wall_pairs: the loop as
+    // one always-inline function for both was laid out by GCC 12 2.5 %
+    // slower, 2.10 - 2.11 s against 2.05 - 2.06 s per 300 steps, 2026-12-24,
+    // the same bits.)
     double l0 = 0, l1 = 0, l2 = 0, l3 = 0, l4 = 0, l5 = 0, l6 = 0, l7 = 0, l8 = 0;
 #pragma omp simd simdlen(kPairLanes) reduction(+ : l0, l1, l2, l3, l4, l5, l6, l7, l8)
     for (int k = 0; k < n_padded; ++k) {
