@@ -28,3 +28,8 @@ set_source_files_properties(pair_loop.cpp solver.cpp neighbour_search.cpp PROPER
 # traps no floating-point exception; the same bits, 2 % fewer seconds a step
 # on the paper a = 2.0 column).
 set_property(SOURCE pair_loop.cpp APPEND PROPERTY COMPILE_OPTIONS -fno-math-errno -fno-trapping-math)
+# The same two for the integrator, whose particle updates run in vector
+# lanes (integrator_predictor_corrector.cpp, update_block): GCC if-converts
+# the branches of the return mapping and the safety nets into selects only
+# when no operation may trap.
+set_property(SOURCE integrator_predictor_corrector.cpp APPEND PROPERTY COMPILE_OPTIONS -fno-math-errno -fno-trapping-math)

@@ -187,20 +187,25 @@ class DynamicBoundaryCrespo2007 {
   // Safety net (counted by the integrator): a particle below the wall's top
   // that went through the cylinder of radius r is put back on it, and its
   // outward radial velocity limited to the wall's. Returns whether it acted.
-  bool clamp(double r, double* x, double* v) const {
-    if (!(x[2] < p_.z_max)) return false;
+  bool clamp(double r, double* x, double* v) const { return clamp_inside(p_.z_max, p_.speed, r, x, v); }
+  // The same with the wall's top z_max and speed given (the integrator's
+  // vector lanes take them as values).
+  static bool clamp_inside(double z_max, double speed, double r, double* x, double* v) {
+    if (!(x[2] < z_max)) return false;
     const double ri = std::sqrt(x[0] * x[0] + x[1] * x[1]);
     if (!(ri > r)) return false;
     const double nx = x[0] / ri, ny = x[1] / ri;
     x[0] = r * nx;
     x[1] = r * ny;
     const double vr = v[0] * nx + v[1] * ny;
-    if (vr > p_.speed) {
-      v[0] -= (vr - p_.speed) * nx;
-      v[1] -= (vr - p_.speed) * ny;
+    if (vr > speed) {
+      v[0] -= (vr - speed) * nx;
+      v[1] -= (vr - speed) * ny;
     }
     return true;
   }
+  double top() const { return p_.z_max; }
+  double speed() const { return p_.speed; }
 
   const std::vector<double>& density() const { return rho_; }
   // The angles of each ring's particles (increasing), for checkpoints.
@@ -377,10 +382,11 @@ inline double wall_normal_force(int count, double x, double y, double wax, doubl
 // stops the sliding within the step. The wall's velocity is radial, so the
 // sliding velocity is the particle's velocity less its radial part; the
 // force is tangential and the wall moves along the normal, so the wall does
-// no work through it: all of its power is dissipated (added to `power` in the
-// corrector).
+// no work through it: all of its power m f vt^2 is dissipated (given in the
+// corrector as the factors power_a = m f vt and power_b = vt, as
+// base_friction does).
 inline void wall_friction(double mu, double an, const double* x, const double* v, double m, double dt,
-                          bool predictor, double& ax, double& ay, double& az, double& power) {
+                          bool predictor, double& ax, double& ay, double& az, double& power_a, double& power_b) {
   if (!(mu > 0.0 && an > 0.0)) return;
   const double r = std::sqrt(x[0] * x[0] + x[1] * x[1]);
   if (!(r > 0.0)) return;
@@ -393,7 +399,10 @@ inline void wall_friction(double mu, double an, const double* x, const double* v
     ax -= f * tx;
     ay -= f * ty;
     az -= f * tz;
-    if (!predictor) power += m * f * vt * vt;
+    if (!predictor) {
+      power_a = m * f * vt;
+      power_b = vt;
+    }
   }
 }
 

@@ -56,16 +56,22 @@ inline double base_repulsion_range(double dx) { return 0.25 * dx; }
 // repulsion exert on it: what stops particles that carry (almost) no stress,
 // which the stress-based no-slip ghosts cannot hold. Subtracts it from the
 // horizontal acceleration (ax, ay) of a particle at height z with velocity
-// v, and, in the corrector, adds its dissipated power to `power`.
+// v, and, in the corrector, gives its dissipated power m f vt^2 as the two
+// factors power_a = m f vt and power_b = vt (the integrator's sum fuses the
+// last multiply with its add, as it would fuse m f vt * vt; left as they are
+// when it dissipates nothing).
 inline void base_friction(double mu, double layer, double z, double normal, const double* v, double m, double dt,
-                          bool predictor, double& ax, double& ay, double& power) {
+                          bool predictor, double& ax, double& ay, double& power_a, double& power_b) {
   if (!(mu > 0.0 && z < layer)) return;
   const double vt = std::sqrt(v[0] * v[0] + v[1] * v[1]);
   if (normal > 0.0 && vt > 0.0) {
     const double f = coulomb_rate(mu * normal, vt, dt, predictor);
     ax -= f * v[0];
     ay -= f * v[1];
-    if (!predictor) power += m * f * vt * vt;
+    if (!predictor) {
+      power_a = m * f * vt;
+      power_b = vt;
+    }
   }
 }
 
