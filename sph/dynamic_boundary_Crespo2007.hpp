@@ -273,7 +273,7 @@ class DynamicBoundaryCrespo2007 {
 // material's, not the same bits as the sums in pass 2 (why, not found), a
 // round-off change inside the realisation noise that
 // tests/python/test_sph_resolution.py measures (docs/results/speed.md).
-template <class Kern, bool AV, bool FreeSlip>
+template <class Kern, bool AV, bool FreeSlip, bool Powers>
 [[gnu::always_inline]] inline void wall_pairs(const Kern kern, const ArtificialViscosityMonaghan1992 av, const StageView s,
                        const ParticleI pi, const int* nb, int count, RatesI& ri, double* wdrho, StagePowers& pw,
                        double& wax, double& way) {
@@ -322,7 +322,7 @@ template <class Kern, bool AV, bool FreeSlip>
       double Pi = 0.0;
       if constexpr (AV) {
         Pi = av.Pi(u0 * d0 + u1 * d1 + u2 * d2, r2, pi.rho, erho[j]);
-        pav += m * m * Pi * ug;
+        if constexpr (Powers) pav += m * m * Pi * ug;
       }
       // force on i: own stress part, wall pressure part, viscosity
       const double fix = m * ((pi.T[0] - Pi) * g0 + pi.T[3] * g1 + pi.T[4] * g2);
@@ -335,7 +335,10 @@ template <class Kern, bool AV, bool FreeSlip>
       // Work of the wall on the material, consistent with the energy budget:
       // the own-stress and viscous parts of the force do work at the wall's
       // (effective) velocity v_i - u (the rest is stress power and viscous
-      // dissipation), the wall's pressure part at v_i.
+      // dissipation), the wall's pressure part at v_i. Summed at both
+      // stages (the y_n stage's is not read): left out, fix, fiy and fiz
+      // would each have one use, and GCC (-ffp-contract=fast) would fuse
+      // their multiplies into the adds above, another rounding of the force.
       pwall += m * ((fix * (pi.v[0] - u0) + fiy * (pi.v[1] - u1) + fiz * (pi.v[2] - u2)) + (fwx * pi.v[0] + fwy * pi.v[1] + fwz * pi.v[2]));
       dr += m * ug;
       bdr[k] = m * ug;
@@ -363,7 +366,7 @@ template <class Kern, bool AV, bool FreeSlip>
     ri.l[3] += l3; ri.l[4] += l4; ri.l[5] += l5;
     ri.l[6] += l6; ri.l[7] += l7; ri.l[8] += l8;
     pw.av += pav;
-    pw.wall += pwall;
+    pw.wall += pwall;  // (also at y_n: see above)
     // 3. the wall particles' continuity sums
     for (int k = 0; k < n; ++k) wdrho[jj[k] - nm] += bdr[k];
   }

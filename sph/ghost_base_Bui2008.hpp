@@ -88,8 +88,9 @@ inline bool clamp_above_base(double* x, double* v) {
 // the pair terms on i only (the ghost is not a free particle). Returns the
 // vertical force per unit mass of the mirrors on i (the base friction's
 // normal force). Tallies the mirrors' work on the material (pw.mirror), the
-// viscous dissipation and the artificial stress work.
-template <class Kern, bool AV, bool AS>
+// viscous dissipation and the artificial stress work, when Powers (the
+// stage whose powers the step's energy budget reads).
+template <class Kern, bool AV, bool AS, bool Powers>
 [[gnu::always_inline]] inline double mirror_pairs(const Kern kern, const ArtificialViscosityMonaghan1992 av,
                            const ArtificialStressGray2001& as, const StageView s, long i, const ParticleI pi,
                            const int* nb, int count, RatesI& ri, StagePowers& pw) {
@@ -110,7 +111,8 @@ template <class Kern, bool AV, bool AS>
     if (AS && (s.astens[i] | s.eastens[j])) {
       // the mirror carries the mirrored R; the force acts on i only, so its
       // power is on v_i
-      pw.as += m * m * as.add_pair(as.factor(kern.W(q.r)), s.asR + 6 * i, s.easR + 6 * j, g, vi, S);
+      const double p_as = as.add_pair(as.factor(kern.W(q.r)), s.asR + 6 * i, s.easR + 6 * j, g, vi, S);
+      if constexpr (Powers) pw.as += m * m * p_as;
     }
     double Pi = 0.0;
     if constexpr (AV) {
@@ -123,7 +125,7 @@ template <class Kern, bool AV, bool AS>
       // half. Exact for periodic images (the two halves are the pair's
       // dissipation) and for a particle and its own base ghost (the viscous
       // force's power on i).
-      pw.av += 0.5 * m * m * Pi * ug;
+      if constexpr (Powers) pw.av += 0.5 * m * m * Pi * ug;
     }
     double f[3];
     stress_force(m, S, g, f);
@@ -133,7 +135,7 @@ template <class Kern, bool AV, bool AS>
     // account for, i.e. the own-stress part at the mirror's velocity
     // v_g = v_i - u, the mirror's stress part at v_i, the viscous part at
     // -(v_i + v_g)/2 (zero for periodic images taken with their partner pair).
-    {
+    if constexpr (Powers) {
       const double gxx = Tj[0] * g[0] + Tj[3] * g[1] + Tj[4] * g[2];
       const double gyy = Tj[3] * g[0] + Tj[1] * g[1] + Tj[5] * g[2];
       const double gzz = Tj[4] * g[0] + Tj[5] * g[1] + Tj[2] * g[2];
@@ -144,7 +146,7 @@ template <class Kern, bool AV, bool AS>
       pw.mirror += m * m * (gxx * vi[0] + gyy * vi[1] + gzz * vi[2] + oxx * vgx + oyy * vgy + ozz * vgz -
                             0.5 * Pi * (g[0] * (vi[0] + vgx) + g[1] * (vi[1] + vgy) + g[2] * (vi[2] + vgz)));
     }
-    pw.mirror_fz += f[2];
+    if constexpr (Powers) pw.mirror_fz += f[2];
     fz_i += f[2];
     ri.dr += m * ug;
     add_velocity_gradient(ri.l, m * s.einv[j], u, g);

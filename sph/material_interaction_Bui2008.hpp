@@ -182,7 +182,7 @@ constexpr int kPairBlock = 64, kPairLanes = 8;
 // The artificial stress, where there is tension (rare in a granular
 // column), is added in pass 3: the force is linear in the stress sum S, so
 // its part m (f^n (R_i + R_j)) g is added to the force of pass 2.
-template <class Kern, bool AV, bool AS>
+template <class Kern, bool AV, bool AS, bool Powers>
 [[gnu::always_inline]] inline void material_pairs(const Kern kern, const ArtificialViscosityMonaghan1992 av,
                            const ArtificialStressGray2001& as, const StageView s, long i, const ParticleI pi,
                            const int* nb, int count, RatesI& ri, double* acc, double* drho, double* L,
@@ -230,7 +230,7 @@ template <class Kern, bool AV, bool AS>
         S0 -= Pi;
         S1 -= Pi;
         S2 -= Pi;
-        pav += m * m * Pi * ug;
+        if constexpr (Powers) pav += m * m * Pi * ug;
       }
       const double f0 = m * (S0 * g0 + S3 * g1 + S4 * g2);
       const double f1 = m * (S3 * g0 + S1 * g1 + S5 * g2);
@@ -279,7 +279,8 @@ template <class Kern, bool AV, bool AS>
       if (AS && (s.astens[i] | s.astens[j])) {
         // its power on the pair: m (a_i . v_i) m + m (a_j . v_j) m = m^2 (A g) . u
         double SA[6] = {0, 0, 0, 0, 0, 0};
-        pw.as += m * m * as.add_pair(as.factor(kern.W(br[k])), s.asR + 6 * i, s.asR + 6 * j, g, u, SA);
+        const double p_as = as.add_pair(as.factor(kern.W(br[k])), s.asR + 6 * i, s.asR + 6 * j, g, u, SA);
+        if constexpr (Powers) pw.as += m * m * p_as;
         double fa[3];
         stress_force(m, SA, g, fa);
         for (int d = 0; d < 3; ++d) {

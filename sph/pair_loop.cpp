@@ -73,7 +73,13 @@ struct RatesKernel {
 
   // The pairs of thread t's own pair lists: the particle range the lists were
   // built for (balanced by pair work), not the even split. The tallies go
-  // to r.power[t] (pw, a local that is not returned, stays in registers).
+  // to r.power[t] (pw, a local that is not returned, stays in registers),
+  // when Powers: only the stage at y_{1/2} (half), whose powers the step's
+  // energy budget integrates (the midpoint rule); at y_n they are left out
+  // (but the wall's work, see wall_pairs), which changes nothing else: no
+  // rate reads them. 1 % fewer seconds a step (paper a = 2.0 column, one
+  // thread, 1.977 - 1.990 s -> 1.962 - 1.966 s per 300 steps), the same bits.
+  template <bool Powers>
   static void pairs(const PairContext& c, const PairLists& pl, const StageView v, const Kern kern, int t,
                     StageRates& r) {
     const ArtificialViscosityMonaghan1992 av = c.av;
@@ -89,12 +95,12 @@ struct RatesKernel {
       RatesI ri;
       const int* nb = list + pl.begin[i];
       const int cm = pl.n_mat[i], cg = pl.n_mirror[i];
-      material_pairs<Kern, AV, AS>(kern, av, as, v, i, pi, nb, cm, ri, acc, drho, L, pw);
-      r.mirror_az[i] = mirror_pairs<Kern, AV, AS>(kern, av, as, v, i, pi, nb + cm, cg, ri, pw);
+      material_pairs<Kern, AV, AS, Powers>(kern, av, as, v, i, pi, nb, cm, ri, acc, drho, L, pw);
+      r.mirror_az[i] = mirror_pairs<Kern, AV, AS, Powers>(kern, av, as, v, i, pi, nb + cm, cg, ri, pw);
       if constexpr (Wall) {
         const int cw = pl.n_wall[i];
         double wax = 0.0, way = 0.0;
-        wall_pairs<Kern, AV, FreeSlip>(kern, av, v, pi, nb + cm + cg, cw, ri, wdrho, pw, wax, way);
+        wall_pairs<Kern, AV, FreeSlip, Powers>(kern, av, v, pi, nb + cm + cg, cw, ri, wdrho, pw, wax, way);
         r.wall_an[i] = wall_normal_force(cw, pi.x[0], pi.x[1], wax, way);
       }
       for (int d = 0; d < 3; ++d) acc[3 * i + d] += ri.a[d];
@@ -148,7 +154,8 @@ struct RatesKernel {
       const ThreadShare share = even_share(static_cast<long>(s.n), T, t);
       prepare(c, s, pl, x.nw, half, t, share.b, share.e, r);
 #pragma omp barrier
-      pairs(c, pl, v, kern, t, r);
+      if (half) pairs<true>(c, pl, v, kern, t, r);
+      else pairs<false>(c, pl, v, kern, t, r);
 #pragma omp barrier
       if (T > 1) reduce(pl, T, x.nw, t, r);
     }

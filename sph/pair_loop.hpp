@@ -32,7 +32,9 @@ struct PairContext {
 // The rates of the stage at y_n (half = false) or at y_{1/2}, the extras
 // refreshed for that stage: rates(context, state, extras, lists, half, out).
 // out's buffers are sized for the state (StageRates), its totals in thread
-// 0's buffers and out.sum.
+// 0's buffers and out.sum. The powers (out.power, out.sum) are those of the
+// stage at y_{1/2} (half = true), which the step integrates; at y_n they are
+// left out (zero), except the wall's work (wall_pairs says why).
 using RatesFn = void (*)(const PairContext&, const ParticleState&, const ExtraParticles&, const PairLists&, bool,
                          StageRates&);
 // The instance for the features of p, chosen once per run.
