@@ -113,6 +113,46 @@ TEST(PairLoop, PressurePairIsEqualAndOpposite) {
   EXPECT_EQ(r.sum.av, 0.0);
 }
 
+// The stage at y_n sums no powers, the stage at y_{1/2} does, and nothing
+// else differs: three particles approaching each other under stress, the
+// same state given as y_n and as y_{1/2}. The rates must be equal to the
+// bit (a force or gradient term gated with the powers would differ), the
+// viscous dissipation positive at y_{1/2} and zero at y_n.
+TEST(PairLoop, PowersOnlyAtTheHalfStepAndNothingElseDiffers) {
+  sph::SolverParams p = params();
+  p.av_alpha = 0.5;
+  const std::vector<double> pos = {0, 0, 0, 0.9 * p.dx, 0.1 * p.dx, 0, 0.2 * p.dx, 0.8 * p.dx, 0.3 * p.dx};
+  const std::vector<double> sig = {-900, -1000, -1100, 30, -20, 10, -500, -700, -600, -40, 25, 5,
+                                   -800, -850, -950, 15, 0, -12};
+  sph::ParticleState s = state(pos, sig, p.rho0);
+  s.vel = {0.02, 0.01, 0, -0.03, 0.005, 0.001, 0.004, -0.025, 0.01};
+  s.rho = {2010, 1995, 2003};
+  s.pos_h = s.pos;
+  s.vel_h = s.vel;
+  s.rho_h = s.rho;
+  s.sig_h = s.sig;
+  sph::ExtraParticles none;
+  sph::PairLists pl;
+  pl.lists = {{1, 2, 2}};  // particle 0: 1 and 2; particle 1: 2
+  pl.begin = {0, 2, 3};
+  pl.n_mat = {2, 1, 0};
+  pl.n_mirror = {0, 0, 0};
+  pl.n_wall = {0, 0, 0};
+  pl.range = {0, 3};
+  pl.rows_end = {3};
+  const sph::ArtificialViscosityMonaghan1992 av(p.av_alpha, p.av_beta, p.sound_speed, p.h);
+  const sph::ArtificialStressGray2001 as;
+  sph::StageRates at_n = rates(3, 1), at_half = rates(3, 1);
+  sph::pair_loop(p)({av, as, p.h, p.mass, 1}, s, none, pl, false, at_n);
+  sph::pair_loop(p)({av, as, p.h, p.mass, 1}, s, none, pl, true, at_half);
+  for (std::size_t k = 0; k < at_n.acc[0].size(); ++k) EXPECT_EQ(at_n.acc[0][k], at_half.acc[0][k]) << k;
+  for (std::size_t k = 0; k < at_n.drho[0].size(); ++k) EXPECT_EQ(at_n.drho[0][k], at_half.drho[0][k]) << k;
+  for (std::size_t k = 0; k < at_n.L[0].size(); ++k) EXPECT_EQ(at_n.L[0][k], at_half.L[0][k]) << k;
+  EXPECT_NE(at_half.acc[0][0], 0.0);
+  EXPECT_GT(at_half.sum.av, 0.0);
+  EXPECT_EQ(at_n.sum.av, 0.0);
+}
+
 // One stress-free particle in free fall with a given density rate: the
 // midpoint step is exact for a constant acceleration,
 //   v_1 = v_0 - g dt,  x_1 = x_0 + dt (v_0 - g dt/2),  rho_1 = rho_0 + dt drho;
