@@ -20,6 +20,7 @@ namespace {
 void usage(std::ostream& os) {
   os << "usage: sph CASE.toml [-o OUT.h5] [--steps N] [--threads N] [--resume] [--overwrite] [--quiet]\n"
         "       sph --check CASE.toml      print the resolved case (JSON) and exit\n"
+        "       --threads N (default: OMP_NUM_THREADS when set, else 2)\n"
         "       --overwrite replaces an OUT.h5 that holds the completed run of another case\n";
 }
 
@@ -30,7 +31,33 @@ struct Args {
   sph::RunOptions opt;
 };
 
+// The thread count when --threads is not given: OMP_NUM_THREADS when set
+// (as scripts/compare sets it, cores / jobs, so that two runs on two cores
+// do not start three threads), else 2. Returns false, saying why, for a
+// value that is not a whole number >= 1 (of a list "N,M", the first).
+bool threads_from_environment(int& threads) {
+  const char* env = std::getenv("OMP_NUM_THREADS");
+  if (!env || !*env) return true;
+  const std::string v(env);
+  const std::string first = v.substr(0, v.find(','));
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(first, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != first.size() || n < 1) {
+    std::cerr << "sph: OMP_NUM_THREADS = '" << v
+              << "': the thread count must be a whole number >= 1 (unset it, or give --threads N)\n";
+    return false;
+  }
+  threads = n;
+  return true;
+}
+
 int parse_args(int argc, char** argv, Args& r) {
+  if (!threads_from_environment(r.opt.threads)) return 2;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* name) -> std::string {

@@ -8,6 +8,7 @@ status 2 and that one line, the Python API (the same library) must raise
 CaseError with it, and the solvers given the same file to run must refuse
 it too, without writing any output.
 """
+import os
 import subprocess
 from pathlib import Path
 
@@ -74,3 +75,19 @@ def test_solvers_refuse_before_work(path, solver, bin_dir, tmp_path):
         assert x in r.stderr, f"{x!r} not in {r.stderr!r}"
     assert r.returncode == 2
     assert not list(tmp_path.rglob("*.h5*")), "a refused case must not write output"
+
+
+@pytest.mark.parametrize("value", ["0", "two", "2x", "-1", ","])
+def test_sph_refuses_a_bad_thread_count_from_the_environment(value, bin_dir, tmp_path):
+    """`sph` takes its thread count from OMP_NUM_THREADS when --threads is
+    not given (scripts/compare sets it): a value that is not a whole number
+    >= 1 stops it before any work, naming the variable and the value."""
+    exe = bin_dir / "sph"
+    if not exe.exists():
+        pytest.skip("sph not built")
+    case = Path(__file__).resolve().parents[2] / "tests" / "data" / "demo_fast" / "a1.0.toml"
+    r = subprocess.run([str(exe), str(case), "-o", str(tmp_path / "out.h5")], capture_output=True, text=True,
+                       timeout=60, cwd=tmp_path, env=dict(os.environ, OMP_NUM_THREADS=value))
+    assert r.returncode == 2
+    assert f"OMP_NUM_THREADS = '{value}'" in r.stderr and ">= 1" in r.stderr
+    assert not list(tmp_path.rglob("*.h5*"))
