@@ -31,6 +31,21 @@ struct Args {
   sph::RunOptions opt;
 };
 
+// A thread count, from --threads or OMP_NUM_THREADS: the whole string a
+// whole number >= 1. Returns false otherwise.
+bool parse_thread_count(const std::string& s, int& threads) {
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(s, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  if (used != s.size() || n < 1) return false;
+  threads = n;
+  return true;
+}
+
 // The thread count when --threads is not given: OMP_NUM_THREADS when set
 // (as scripts/compare sets it, cores / jobs, so that two runs on two cores
 // do not start three threads), else 2. Returns false, saying why, for a
@@ -39,21 +54,10 @@ bool threads_from_environment(int& threads) {
   const char* env = std::getenv("OMP_NUM_THREADS");
   if (!env || !*env) return true;
   const std::string v(env);
-  const std::string first = v.substr(0, v.find(','));
-  std::size_t used = 0;
-  int n = 0;
-  try {
-    n = std::stoi(first, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != first.size() || n < 1) {
-    std::cerr << "sph: OMP_NUM_THREADS = '" << v
-              << "': the thread count must be a whole number >= 1 (unset it, or give --threads N)\n";
-    return false;
-  }
-  threads = n;
-  return true;
+  if (parse_thread_count(v.substr(0, v.find(',')), threads)) return true;
+  std::cerr << "sph: OMP_NUM_THREADS = '" << v
+            << "': the thread count must be a whole number >= 1 (unset it, or give --threads N)\n";
+  return false;
 }
 
 int parse_args(int argc, char** argv, Args& r) {
@@ -78,8 +82,7 @@ int parse_args(int argc, char** argv, Args& r) {
       } else if (a == "--steps") {
         r.opt.max_steps = std::stol(value("--steps"));
       } else if (a == "--threads") {
-        r.opt.threads = std::stoi(value("--threads"));
-        if (r.opt.threads < 1) throw std::invalid_argument("threads");
+        if (!parse_thread_count(value("--threads"), r.opt.threads)) throw std::invalid_argument("threads");
       } else if (a == "--resume") {
         r.opt.resume = true;
       } else if (a == "--overwrite") {

@@ -91,3 +91,18 @@ def test_sph_refuses_a_bad_thread_count_from_the_environment(value, bin_dir, tmp
     assert r.returncode == 2
     assert f"OMP_NUM_THREADS = '{value}'" in r.stderr and ">= 1" in r.stderr
     assert not list(tmp_path.rglob("*.h5*"))
+
+
+@pytest.mark.parametrize("value", ["0", "two", "2x", "-1"])
+def test_sph_refuses_a_bad_thread_count_option(value, bin_dir, tmp_path):
+    """--threads takes the same whole numbers >= 1 as OMP_NUM_THREADS (one
+    parser for both): anything else stops `sph` before any work."""
+    exe = bin_dir / "sph"
+    if not exe.exists():
+        pytest.skip("sph not built")
+    case = Path(__file__).resolve().parents[2] / "tests" / "data" / "demo_fast" / "a1.0.toml"
+    r = subprocess.run([str(exe), str(case), "-o", str(tmp_path / "out.h5"), "--threads", value],
+                       capture_output=True, text=True, timeout=60, cwd=tmp_path)
+    assert r.returncode == 2
+    assert "bad value for --threads" in r.stderr
+    assert not list(tmp_path.rglob("*.h5*"))
