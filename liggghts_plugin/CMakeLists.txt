@@ -25,6 +25,7 @@ endif()
 
 add_library(collapse_liggghts_styles STATIC
   liggghts/pair_gran_lsd.cpp
+  liggghts/neighbor_compact_bins.cpp
   engine/fix_rotational_resistance.cpp
   engine/fix_wall_expanding_cylinder.cpp
   engine/fix_energy_budget.cpp

@@ -10,7 +10,9 @@
 #include "fix_rotational_resistance.h"
 #include "fix_wall_expanding_cylinder.h"
 #include "lammps.h"
+#include "error.h"
 #include "modify.h"
+#include "neighbor_compact_bins.h"
 #include "pair_gran_lsd.h"
 
 namespace {
@@ -49,6 +51,15 @@ Fix* fix_creator(LAMMPS* lmp, int narg, char** arg) {
 namespace collapse {
 
 void register_liggghts_styles(LAMMPS_NS::LAMMPS* lmp) {
+  // the engine's Neighbor replaced, before any command has used it, by one
+  // that builds the granular list with contact history over compact bins
+  // (neighbor_compact_bins.h: the same list, to the bit)
+  LAMMPS_NS::NeighborCompactBins::Mode mode;
+  std::string why;
+  if (!LAMMPS_NS::NeighborCompactBins::mode_from_environment(mode, why)) lmp->error->all(FLERR, why.c_str());
+  LAMMPS_NS::Neighbor* const compact = new LAMMPS_NS::NeighborCompactBins(lmp, mode);
+  delete lmp->neighbor;
+  lmp->neighbor = compact;
   LAMMPS_NS::install_pair_gran_dispatch(lmp);
   FixMap& fixes = *(lmp->modify->*member_pointer(FixMapTag{}));
   fixes["rotational/resistance"] = &fix_creator<LAMMPS_NS::FixRotationalResistance>;

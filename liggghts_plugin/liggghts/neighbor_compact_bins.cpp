@@ -1,0 +1,294 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+#include "neighbor_compact_bins.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "atom.h"
+#include "error.h"
+#include "fix_contact_history.h"
+#include "my_page.h"
+#include "neigh_list.h"
+
+namespace LAMMPS_NS {
+
+NeighborCompactBins::NeighborCompactBins(LAMMPS* lmp, Mode mode) : Neighbor(lmp), mode_(mode) {}
+
+NeighborCompactBins::~NeighborCompactBins() {
+  if (mode_ != Mode::check || me != 0) return;
+  const char* const fmt_line =
+      "COLLAPSE_NEIGHBOR_BUILD=check: %lld neighbour builds compared with the engine's, every list, contact flag "
+      "and history identical\n";
+  if (screen) fprintf(screen, fmt_line, static_cast<long long>(builds_checked_));
+  if (logfile) fprintf(logfile, fmt_line, static_cast<long long>(builds_checked_));
+}
+
+bool NeighborCompactBins::mode_from_environment(Mode& mode, std::string& error) {
+  mode = Mode::compact;
+  const char* v = std::getenv("COLLAPSE_NEIGHBOR_BUILD");
+  if (!v || !*v || !std::strcmp(v, "compact")) return true;
+  if (!std::strcmp(v, "engine")) mode = Mode::engine;
+  else if (!std::strcmp(v, "check")) mode = Mode::check;
+  else {
+    error = std::string("COLLAPSE_NEIGHBOR_BUILD = '") + v + "': allowed are compact (the default), engine, check";
+    return false;
+  }
+  return true;
+}
+
+void NeighborCompactBins::choose_build(int index, NeighRequest* rq) {
+  Neighbor::choose_build(index, rq);
+  if (mode_ == Mode::engine) return;
+  if (pair_build[index] == &NeighborCompactBins::granular_bin_no_newton)
+    pair_build[index] = static_cast<PairPtr>(&NeighborCompactBins::granular_bin_no_newton_compact);
+}
+
+void NeighborCompactBins::granular_bin_no_newton_compact(NeighList* list) {
+  // what the compact build does not cover is left to the engine
+  if (includegroup || exclude || !list->fix_history || !list->listgranhistory) {
+    granular_bin_no_newton(list);
+    return;
+  }
+  if (mode_ == Mode::check) {
+    check_against_engine(list);
+    return;
+  }
+  build_compact(list);
+}
+
+// The engine's granular_bin_no_newton, element for element: for each owned
+// atom i in index order, for each stencil bin in the stencil's order, for
+// each atom j of that bin in the engine's linked-list order, j kept when
+// j > i and its distance is within the cutoff (radius sum times the contact
+// distance factor, plus the skin); a kept j within the radius sum has its
+// flag and history from i's partners when it is one of them, else zeros.
+void NeighborCompactBins::build_compact(NeighList* list) {
+  bin_atoms();  // the engine's bins: the order within a bin is theirs
+
+  double** const x = atom->x;
+  const double* const radius = atom->radius;
+  const int* const tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+
+  FixContactHistory* const fix_history = list->fix_history;
+  NeighList* const lgh = list->listgranhistory;
+  int** const first_contact_flag = lgh->firstneigh;
+  double** const first_contact_hist = lgh->firstdouble;
+  MyPage<int>* const ipage_contact_flag = lgh->ipage;
+  MyPage<double>* const dpage_contact_hist = lgh->dpage;
+  const int dnum = lgh->dnum;
+  MyPage<int>* const ipage = list->ipage;
+  ipage->reset();
+  ipage_contact_flag->reset();
+  dpage_contact_hist->reset();
+  if (nall == 0) {
+    list->inum = 0;
+    ++builds_compact_;
+    return;
+  }
+
+  // 1. the box of bins that holds every atom (coord2bin is monotone in
+  // each coordinate), padded by the stencil's extent on each side
+  double lo[3] = {x[0][0], x[0][1], x[0][2]}, hi[3] = {lo[0], lo[1], lo[2]};
+  for (int i = 1; i < nall; ++i)
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = std::min(lo[c], x[i][c]);
+      hi[c] = std::max(hi[c], x[i][c]);
+    }
+  int bxlo, bylo, bzlo, bxhi, byhi, bzhi;
+  coord2bin(lo, bxlo, bylo, bzlo);
+  coord2bin(hi, bxhi, byhi, bzhi);
+  bxlo = std::max(bxlo, 0), bylo = std::max(bylo, 0), bzlo = std::max(bzlo, 0);
+  bxhi = std::min(bxhi, mbinx - 1), byhi = std::min(byhi, mbiny - 1), bzhi = std::min(bzhi, mbinz - 1);
+  const int nx = bxhi - bxlo + 1 + 2 * sx, ny = byhi - bylo + 1 + 2 * sy, nz = bzhi - bzlo + 1 + 2 * sz;
+  const long nbins = static_cast<long>(nx) * ny * nz;
+
+  // 2. the stencil as runs of bins that follow each other along x (one
+  // contiguous range of the compact arrays each), in the stencil's order
+  struct Run {
+    long offset;
+    int length;
+  };
+  std::vector<Run> runs;
+  {
+    const int nstencil = list->nstencil;
+    const int* const stencil = list->stencil;
+    int last_dx = 0, last_dy = 0, last_dz = 0;
+    for (int k = 0; k < nstencil; ++k) {
+      int found = 0, fx = 0, fy = 0, fz = 0;
+      for (int dz = -sz; dz <= sz; ++dz)
+        for (int dy = -sy; dy <= sy; ++dy)
+          for (int dx = -sx; dx <= sx; ++dx)
+            if (dz * mbiny * mbinx + dy * mbinx + dx == stencil[k]) ++found, fx = dx, fy = dy, fz = dz;
+      if (found != 1) {  // a stencil this build cannot read: the engine's
+        granular_bin_no_newton(list);
+        return;
+      }
+      const long offset = (static_cast<long>(fz) * ny + fy) * nx + fx;
+      if (!runs.empty() && fz == last_dz && fy == last_dy && fx == last_dx + 1) ++runs.back().length;
+      else runs.push_back({offset, 1});
+      last_dx = fx, last_dy = fy, last_dz = fz;
+    }
+  }
+
+  // 3. the atoms copied bin by bin from the engine's linked lists
+  start_.assign(nbins + 1, 0);
+  index_.resize(nall);
+  cx_.resize(nall), cy_.resize(nall), cz_.resize(nall), crad_.resize(nall);
+  bin_of_.resize(nall);
+  int n_copied = 0;
+  long b = 0;
+  for (int kz = 0; kz < nz; ++kz)
+    for (int ky = 0; ky < ny; ++ky)
+      for (int kx = 0; kx < nx; ++kx, ++b) {
+        start_[b] = n_copied;
+        const int ex = bxlo - sx + kx, ey = bylo - sy + ky, ez = bzlo - sz + kz;
+        if (ex < bxlo || ex > bxhi || ey < bylo || ey > byhi || ez < bzlo || ez > bzhi) continue;
+        for (int j = binhead[(ez * mbiny + ey) * mbinx + ex]; j >= 0; j = bins[j]) {
+          if (n_copied == nall) break;  // (cannot happen; checked below)
+          index_[n_copied] = j;
+          cx_[n_copied] = x[j][0];
+          cy_[n_copied] = x[j][1];
+          cz_[n_copied] = x[j][2];
+          crad_[n_copied] = radius[j];
+          bin_of_[j] = static_cast<int>(b);
+          ++n_copied;
+        }
+      }
+  start_[nbins] = n_copied;
+  if (n_copied != nall) {  // an atom outside the box of bins: the engine's
+    granular_bin_no_newton(list);
+    return;
+  }
+
+  // 4. each owned atom's neighbours
+  const double cdf = contactDistanceFactor;
+  const double skin_ = skin;
+  int* const ilist = list->ilist;
+  int* const numneigh = list->numneigh;
+  int** const firstneigh = list->firstneigh;
+  const int* const idx = index_.data();
+  const double *const px = cx_.data(), *const py = cy_.data(), *const pz = cz_.data(), *const pr = crad_.data();
+  const int* const st = start_.data();
+  int inum = 0;
+  for (int i = 0; i < nlocal; ++i) {
+    const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2];
+    const double radi = radius[i];
+    const long c = bin_of_[i];
+    int n = 0;
+    for (const Run& r : runs) {
+      const int p0 = st[c + r.offset], p1 = st[c + r.offset + r.length];
+      if (n + (p1 - p0) > static_cast<int>(accepted_.size())) {
+        accepted_.resize(2 * (n + (p1 - p0)) + 64);
+        touching_.resize(accepted_.size());
+      }
+      int* const acc = accepted_.data();
+      int* const tch = touching_.data();
+      for (int p = p0; p < p1; ++p) {
+        const int j = idx[p];
+        const double delx = xtmp - px[p];
+        const double dely = ytmp - py[p];
+        const double delz = ztmp - pz[p];
+        const double rsq = delx * delx + dely * dely + delz * delz;
+        const double radsum = (radi + pr[p]) * cdf;
+        const double cutsq = (radsum + skin_) * (radsum + skin_);
+        acc[n] = j;
+        tch[n] = rsq < radsum * radsum;
+        n += (j > i) & (rsq <= cutsq);
+      }
+    }
+    if (n > oneatom) error->one(FLERR, "Neighbor list overflow, boost neigh_modify one");
+    int* const neighptr = ipage->vget();
+    int* const contact_flag_ptr = ipage_contact_flag->vget();
+    double* const contact_hist_ptr = dpage_contact_hist->vget();
+    const int np = fix_history->n_partner(i);
+    int nn = 0;
+    for (int q = 0; q < n; ++q) {
+      const int j = accepted_[q];
+      neighptr[q] = j;
+      int m = np;
+      if (touching_[q]) {
+        const int tj = tag[j];
+        for (m = 0; m < np; ++m)
+          if (fix_history->partner(i, m) == tj) break;
+      }
+      if (m < np) {
+        contact_flag_ptr[q] = 1;
+        const double* const h = fix_history->contacthistory(i, 0);
+        for (int d = 0; d < dnum; ++d) contact_hist_ptr[nn++] = h[m * dnum + d];
+      } else {
+        contact_flag_ptr[q] = 0;
+        for (int d = 0; d < dnum; ++d) contact_hist_ptr[nn++] = 0.0;
+      }
+    }
+    ilist[inum++] = i;
+    firstneigh[i] = neighptr;
+    numneigh[i] = n;
+    ipage->vgot(n);
+    if (ipage->status()) error->one(FLERR, "Neighbor list overflow, boost neigh_modify one");
+    first_contact_flag[i] = contact_flag_ptr;
+    first_contact_hist[i] = contact_hist_ptr;
+    ipage_contact_flag->vgot(n);
+    dpage_contact_hist->vgot(nn);
+  }
+  list->inum = inum;
+  ++builds_compact_;
+}
+
+// Both builds on the same atoms, compared: every owned atom's neighbours,
+// flags and histories (the histories by their bits). The compact build's
+// list is the one kept.
+void NeighborCompactBins::check_against_engine(NeighList* list) {
+  NeighList* const lgh = list->listgranhistory;
+  const int dnum = lgh->dnum;
+  granular_bin_no_newton(list);
+  const int inum_e = list->inum;
+  std::vector<int> ilist_e(list->ilist, list->ilist + inum_e), start_e(1, 0), neigh_e, flag_e;
+  std::vector<double> hist_e;
+  for (int ii = 0; ii < inum_e; ++ii) {
+    const int i = list->ilist[ii], n = list->numneigh[i];
+    neigh_e.insert(neigh_e.end(), list->firstneigh[i], list->firstneigh[i] + n);
+    flag_e.insert(flag_e.end(), lgh->firstneigh[i], lgh->firstneigh[i] + n);
+    hist_e.insert(hist_e.end(), lgh->firstdouble[i], lgh->firstdouble[i] + static_cast<long>(n) * dnum);
+    start_e.push_back(static_cast<int>(neigh_e.size()));
+  }
+  const bigint before = builds_compact_;
+  build_compact(list);
+  if (builds_compact_ == before) return;  // it handed the build to the engine
+  char msg[256];
+  if (list->inum != inum_e) {
+    snprintf(msg, sizeof msg, "COLLAPSE_NEIGHBOR_BUILD=check: %d listed atoms, the engine's build %d", list->inum,
+             inum_e);
+    error->one(FLERR, msg);
+  }
+  for (int ii = 0; ii < inum_e; ++ii) {
+    const int i = list->ilist[ii];
+    const int n_e = start_e[ii + 1] - start_e[ii];
+    if (i != ilist_e[ii] || list->numneigh[i] != n_e) {
+      snprintf(msg, sizeof msg, "COLLAPSE_NEIGHBOR_BUILD=check: atom %d (tag %d) has %d neighbours, %d in the engine's build",
+               i, atom->tag[i], list->numneigh[i], n_e);
+      error->one(FLERR, msg);
+    }
+    for (int q = 0; q < n_e; ++q) {
+      const int k = start_e[ii] + q;
+      bool same = list->firstneigh[i][q] == neigh_e[k] && lgh->firstneigh[i][q] == flag_e[k];
+      for (int d = 0; d < dnum; ++d)
+        same = same && !std::memcmp(&lgh->firstdouble[i][q * dnum + d], &hist_e[static_cast<long>(k) * dnum + d],
+                                    sizeof(double));
+      if (!same) {
+        snprintf(msg, sizeof msg,
+                 "COLLAPSE_NEIGHBOR_BUILD=check: atom %d (tag %d), neighbour %d: %d (flag %d) against the engine's %d "
+                 "(flag %d), or their histories differ",
+                 i, atom->tag[i], q, list->firstneigh[i][q], lgh->firstneigh[i][q], neigh_e[k], flag_e[k]);
+        error->one(FLERR, msg);
+      }
+    }
+  }
+  ++builds_checked_;
+}
+
+}  // namespace LAMMPS_NS
