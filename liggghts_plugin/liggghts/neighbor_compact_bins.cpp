@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 #include "neighbor_compact_bins.h"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -182,12 +184,39 @@ void NeighborCompactBins::build_compact(NeighList* list) {
     int n = 0;
     for (const Run& r : runs) {
       const int p0 = st[c + r.offset], p1 = st[c + r.offset + r.length];
-      if (n + (p1 - p0) > static_cast<int>(accepted_.size())) {
+      if (n + (p1 - p0) + 16 > static_cast<int>(accepted_.size())) {
         accepted_.resize(2 * (n + (p1 - p0)) + 64);
         touching_.resize(accepted_.size());
       }
       int* const acc = accepted_.data();
       int* const tch = touching_.data();
+#ifdef __AVX512F__
+      // eight candidates at a time: the same operations on each as below
+      // (no contraction into FMAs), the accepted ones packed in their
+      // order (a compress in registers, then a whole store: the buffer
+      // has room)
+      const __m512d vx = _mm512_set1_pd(xtmp), vy = _mm512_set1_pd(ytmp), vz = _mm512_set1_pd(ztmp);
+      const __m512d vradi = _mm512_set1_pd(radi), vcdf = _mm512_set1_pd(cdf), vskin = _mm512_set1_pd(skin_);
+      const __m256i vi = _mm256_set1_epi32(i), ones = _mm256_set1_epi32(1);
+      for (int p = p0; p < p1; p += 8) {
+        const __mmask8 live = p1 - p >= 8 ? 0xFF : static_cast<__mmask8>((1u << (p1 - p)) - 1u);
+        const __m512d delx = _mm512_sub_pd(vx, _mm512_maskz_loadu_pd(live, px + p));
+        const __m512d dely = _mm512_sub_pd(vy, _mm512_maskz_loadu_pd(live, py + p));
+        const __m512d delz = _mm512_sub_pd(vz, _mm512_maskz_loadu_pd(live, pz + p));
+        const __m512d rsq = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(delx, delx), _mm512_mul_pd(dely, dely)),
+                                          _mm512_mul_pd(delz, delz));
+        const __m512d radsum = _mm512_mul_pd(_mm512_add_pd(vradi, _mm512_maskz_loadu_pd(live, pr + p)), vcdf);
+        const __m512d cut = _mm512_add_pd(radsum, vskin);
+        const __m512d cutsq = _mm512_mul_pd(cut, cut);
+        const __m256i j = _mm256_maskz_loadu_epi32(live, idx + p);
+        const __mmask8 keep = live & _mm512_cmp_pd_mask(rsq, cutsq, _CMP_LE_OQ) & _mm256_cmpgt_epi32_mask(j, vi);
+        const __mmask8 touch = _mm512_cmp_pd_mask(rsq, _mm512_mul_pd(radsum, radsum), _CMP_LT_OQ);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + n), _mm256_maskz_compress_epi32(keep, j));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(tch + n),
+                            _mm256_maskz_compress_epi32(keep, _mm256_maskz_mov_epi32(touch, ones)));
+        n += __builtin_popcount(keep);
+      }
+#else
       for (int p = p0; p < p1; ++p) {
         const int j = idx[p];
         const double delx = xtmp - px[p];
@@ -200,6 +229,7 @@ void NeighborCompactBins::build_compact(NeighList* list) {
         tch[n] = rsq < radsum * radsum;
         n += (j > i) & (rsq <= cutsq);
       }
+#endif
     }
     if (n > oneatom) error->one(FLERR, "Neighbor list overflow, boost neigh_modify one");
     int* const neighptr = ipage->vget();
