@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cmath>
+#include <vector>
 
 #include "contact/linear_spring_dashpot.hpp"
 #include "contact/rolling_resistance_epsd_ai2011.hpp"
@@ -62,6 +63,13 @@ struct PairLoopView {
   bool update_history = true;
   double dt = 0;
   bool virial = false;        // call the engine's virial tally
+  // the engine's count of neighbour builds when the list was handed over
+  // (Neighbor::ncalls; -1: unknown), and which pair style holds it (a
+  // number no other pair style of the process has): the split traversal
+  // keeps a flat copy of the list's (i, jj, j) and makes it anew when
+  // either, the list's arrays or its length change
+  long long list_builds = -1;
+  long long list_owner = 0;
 };
 
 // What a pass saw of its list: neighbours visited and pairs that touched.
@@ -133,9 +141,6 @@ inline void add_forces(const PairLoopView& d, int i, int j, bool owns_j, const C
 }  // namespace pair_loop_detail
 
 namespace pair_loop_detail {
-
-// The neighbours of i taken at a time by the split traversal.
-constexpr int kBlock = 64;
 
 // The touching pairs of the split traversal, gathered from the lists in
 // their list order and computed kBatch at a time: their inputs laid out
@@ -276,19 +281,57 @@ void flush(const PairLoopView& d, const LinearSpringDashpot& law, ContactBatch& 
   b.n = 0;
 }
 
+// The list's pairs one after the other across the grains i, in list
+// order (ilist order, then each i's jj order): the split traversal walks
+// them in one loop whose length does not change with i (a grain has 3.7
+// neighbours in the half list of a packed column, and a loop over each
+// grain's few neighbours ends at a count no predictor learns, about twice a
+// grain). Made anew when the engine has built its list since (list_builds),
+// or the list's arrays or length are not those it was made from; with
+// list_builds unknown (-1), at every pass.
+struct FlatList {
+  long long builds = -1, owner = 0;
+  const int* ilist = nullptr;
+  int* const* firstneigh = nullptr;
+  int inum = -1;
+  std::vector<int> i, jj, j;  // per pair: its i, its place in i's list, j (the engine's bits stripped)
+};
+
+inline const FlatList& flat_list(const PairLoopView& d) {
+  static thread_local FlatList fl;
+  if (d.list_builds >= 0 && fl.builds == d.list_builds && fl.owner == d.list_owner && fl.ilist == d.ilist &&
+      fl.firstneigh == d.firstneigh && fl.inum == d.inum)
+    return fl;
+  fl.i.clear(), fl.jj.clear(), fl.j.clear();
+  for (int ii = 0; ii < d.inum; ++ii) {
+    const int i = d.ilist[ii];
+    const int* const jlist = d.firstneigh[i];
+    for (int jj = 0; jj < d.numneigh[i]; ++jj) {
+      fl.i.push_back(i);
+      fl.jj.push_back(jj);
+      fl.j.push_back(jlist[jj] & d.neighmask);
+    }
+  }
+  fl.builds = d.list_builds, fl.owner = d.list_owner, fl.ilist = d.ilist, fl.firstneigh = d.firstneigh, fl.inum = d.inum;
+  return fl;
+}
+
+// The pairs of the flat list taken kSlots at a time by the split traversal.
+constexpr int kSlots = 128;
+
 // The loop, with the rolling resistance compiled in (Rolling) or out, and
-// one of two traversals of i's list (Split), which do the same operations
+// one of two traversals of the list (Split), which do the same operations
 // on the same values in the same order for every force and history (the
 // choice changes no bit, only the time):
-//   - in one pass (Split = false): each neighbour tested and, if it
-//     touches, its contact computed; a pair apart forgets its history. The
-//     branch on "touches" is predicted well when nearly all neighbours touch
-//     or nearly none do (bench_dem's fcc block: none);
-//   - in blocks of kBlock neighbours, two passes each (Split = true):
-//     1. which neighbours touch, without a branch (their distances kept
-//        for pass 2), and which of those that do not must forget their
-//        history (a contact that has just opened, rare); their
-//        histories cleared;
+//   - grain by grain in one pass (Split = false): each neighbour tested
+//     and, if it touches, its contact computed; a pair apart forgets its
+//     history. The branch on "touches" is predicted well when nearly all
+//     neighbours touch or nearly none do (bench_dem's fcc block: none);
+//   - over the flat list (FlatList), in blocks of kSlots pairs, two passes
+//     each (Split = true):
+//     1. which pairs touch, without a branch (their distances kept for
+//        pass 2), and which of those that do not must forget their history
+//        (a contact that has just opened, rare); their histories cleared;
 //     2. the touching ones' inputs gathered into the ContactBatch, which is
 //        computed lane by lane whenever it is full, and at the end.
 //     In the packed column about half the neighbours touch (49 % of the
@@ -310,156 +353,152 @@ template <bool Rolling, bool Split, class Tally, class VirialTally>
   // which pairs apart forget their history: none when the engine keeps it
   // or has no flags; else those flagged in contact
   const int may_clear = !d.keep_history && d.contact_flag ? 1 : 0;
-  // the split traversal's batch (thread_local: one per thread, allocated once)
-  static thread_local ContactBatch batch_store;
-  ContactBatch& batch = batch_store;
-  batch.n = 0;
 
-  for (int ii = 0; ii < d.inum; ii++) {
-    const int i = d.ilist[ii];
-    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
-    const double radi = d.radius[i];
-    int* const cflags = d.contact_flag ? d.contact_flag[i] : nullptr;
-    double* const hist = d.history ? d.history[i] : nullptr;
-    const int* const jlist = d.firstneigh[i];
-    const int jnum = d.numneigh[i];
-    stats.neighbours += jnum;
+  // what the law needs of the touching pair (i, j) besides its
+  // kinematics: gamma_n (cached per m_eff), the rolling constants (in
+  // k.rolling, cached per pair of radii and masses), the tally weight;
+  // flags the contact and returns its history
+  auto pair_constants = [&](int i, double radi, int* cflags, double* hist, int jj, int j, double radj,
+                            bool& owns_j) __attribute__((always_inline)) {
+    double* const shear = hist ? &hist[d.stride * jj + d.offset] : nullptr;
+    if (cflags) cflags[jj] = 1;
+    double mi, mj;
+    pl::masses(d, i, j, mi, mj);
+    double meff = mi * mj / (mi + mj);
+    if (d.freeze_bit) {  // (no load of the masks when no group is frozen)
+      if (d.mask[i] & d.freeze_bit) meff = mj;
+      if (d.mask[j] & d.freeze_bit) meff = mi;
+    }
+    if (rolling && (radi != cached_ri || radj != cached_rj || mi != cached_mi || mj != cached_mj)) {
+      cached_ri = radi, cached_rj = radj, cached_mi = mi, cached_mj = mj;
+      k.rolling = law.rolling.constants(law.normal.kn, radi * radj / (radi + radj),
+                                        rolling_inertia(mi, radi, mj, radj));
+    }
+    if (meff != cached_meff) {
+      cached_meff = meff;
+      cached_gamma = law.damping.gamma(meff);
+    }
+    // a pair across a process boundary with newton off is computed on both
+    owns_j = d.newton_pair || j < d.nlocal;
+    return shear;
+  };
+  // the history of the jj-th neighbour of i, apart, forgotten
+  auto forget = [&](int* cflags, double* hist, int jj) __attribute__((always_inline)) {
+    cflags[jj] = 0;
+    double* const shear = &hist[d.stride * jj + d.offset];
+    for (int c = 0; c < d.size; ++c) shear[c] = 0.0;
+  };
 
-    // what the law needs of the touching pair (i, j) besides its
-    // kinematics: gamma_n (cached per m_eff), the rolling constants (in
-    // k.rolling, cached per pair of radii and masses), the tally weight;
-    // flags the contact and returns its history
-    auto pair_constants = [&](int jj, int j, double radj, bool& owns_j) __attribute__((always_inline)) {
-      double* const shear = hist ? &hist[d.stride * jj + d.offset] : nullptr;
-      if (cflags) cflags[jj] = 1;
-      double mi, mj;
-      pl::masses(d, i, j, mi, mj);
-      double meff = mi * mj / (mi + mj);
-      if (d.freeze_bit) {  // (no load of the masks when no group is frozen)
-        if (d.mask[i] & d.freeze_bit) meff = mj;
-        if (d.mask[j] & d.freeze_bit) meff = mi;
-      }
-      if (rolling && (radi != cached_ri || radj != cached_rj || mi != cached_mi || mj != cached_mj)) {
-        cached_ri = radi, cached_rj = radj, cached_mi = mi, cached_mj = mj;
-        k.rolling = law.rolling.constants(law.normal.kn, radi * radj / (radi + radj),
-                                          rolling_inertia(mi, radi, mj, radj));
-      }
-      if (meff != cached_meff) {
-        cached_meff = meff;
-        cached_gamma = law.damping.gamma(meff);
-      }
-      // a pair across a process boundary with newton off is computed on both
-      owns_j = d.newton_pair || j < d.nlocal;
-      return shear;
-    };
-    // the contact of the touching pair (i, j), the jj-th neighbour of i, computed now
-    auto contact = [&](int jj, int j, double delx, double dely, double delz, double rsq) __attribute__((always_inline)) {
-      const double radj = d.radius[j];
-      bool owns_j;
-      double* const shear = pair_constants(jj, j, radj, owns_j);
-      pl::geometry(delx, dely, delz, std::sqrt(rsq), radi, radj, d.lever_contact, k);
-      pl::velocities(d, i, j, k.vrel, k.omega_i, k.omega_j);
-      law.template compute<Tally, Rolling>(k, cached_gamma, shear, d.dt, d.update_history, res, tally,
-                                           owns_j ? 1.0 : 0.5);
-      if (d.apply) pl::add_forces(d, i, j, owns_j, res);
-      if (d.virial) tally_virial(i, j, res.F, delx, dely, delz);
-    };
-    // the same contact, gathered into the batch (computed when it is full)
-    auto enqueue = [&](int jj, int j, double delx, double dely, double delz, double rsq) __attribute__((always_inline)) {
-      ContactBatch& b = batch;
-      const int q = b.n;
-      const double radj = d.radius[j];
-      bool owns_j;
-      double* const shear = pair_constants(jj, j, radj, owns_j);
-      b.del[0][q] = delx;
-      b.del[1][q] = dely;
-      b.del[2][q] = delz;
-      b.rsq[q] = rsq;
-      b.radi[q] = radi;
-      b.radj[q] = radj;
-      double vrel[3], omega_i[3], omega_j[3];
-      pl::velocities(d, i, j, vrel, omega_i, omega_j);
-      for (int c = 0; c < 3; ++c) {
-        b.vrel[c][q] = vrel[c];
-        b.omega_i[c][q] = omega_i[c];
-        b.omega_j[c][q] = omega_j[c];
-      }
-      b.gamma[q] = cached_gamma;
-      b.weight[q] = owns_j ? 1.0 : 0.5;
-      if constexpr (Rolling) {
-        b.kr[q] = k.rolling.kr;
-        b.inv_kr[q] = k.rolling.inv_kr;
-        b.lever[q] = k.rolling.lever;
-        b.cr[q] = k.rolling.cr;
-      }
-      constexpr int nh = Rolling ? 6 : 3;
-      for (int c = 0; c < nh; ++c) b.hist[c][q] = shear[c];
-      b.i[q] = i;
-      b.j[q] = j;
-      b.owns_j[q] = owns_j;
-      b.shear[q] = shear;
-      if (++b.n == kBatch) pl::flush<Rolling>(d, law, b, tally, tally_virial);
-    };
-    // whether the jj-th neighbour, apart, must forget (0 or 1, no branch)
-    auto must_forget = [&](int jj) __attribute__((always_inline)) {
-      return may_clear ? static_cast<int>(cflags[jj] != 0) : 0;
-    };
-    // the history of the jj-th neighbour, apart, forgotten
-    auto forget = [&](int jj) __attribute__((always_inline)) {
-      cflags[jj] = 0;
-      double* const shear = &hist[d.stride * jj + d.offset];
-      for (int c = 0; c < d.size; ++c) shear[c] = 0.0;
-    };
-
-    if constexpr (!Split) {
+  if constexpr (!Split) {
+    for (int ii = 0; ii < d.inum; ii++) {
+      const int i = d.ilist[ii];
+      const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
+      const double radi = d.radius[i];
+      int* const cflags = d.contact_flag ? d.contact_flag[i] : nullptr;
+      double* const hist = d.history ? d.history[i] : nullptr;
+      const int* const jlist = d.firstneigh[i];
+      const int jnum = d.numneigh[i];
+      stats.neighbours += jnum;
       for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & d.neighmask;
         const double delx = xi - x[3 * j], dely = yi - x[3 * j + 1], delz = zi - x[3 * j + 2];
         const double rsq = delx * delx + dely * dely + delz * delz;
         const double radsum = radi + d.radius[j];
         if (rsq >= radsum * radsum) {  // apart: the pair forgets its history
-          if (must_forget(jj)) forget(jj);
+          if (may_clear && cflags[jj] != 0) forget(cflags, hist, jj);
           continue;
         }
         ++stats.touching;
-        contact(jj, j, delx, dely, delz, rsq);
-      }
-    } else {
-      for (int jj0 = 0; jj0 < jnum; jj0 += kBlock) {
-        const int kn = jnum - jj0 < kBlock ? jnum - jj0 : kBlock;
-        int touching[kBlock], forgotten[kBlock];
-        double bdel[3][kBlock], brsq[kBlock];
-        int nt = 0, nf = 0;
-        // 1. which touch; which of the others forget
-        for (int q = 0; q < kn; ++q) {
-          const int jj = jj0 + q;
-          const int j = jlist[jj] & d.neighmask;
-          const double dx = xi - x[3 * j], dy = yi - x[3 * j + 1], dz = zi - x[3 * j + 2];
-          const double rsq = dx * dx + dy * dy + dz * dz;
-          const double radsum = radi + d.radius[j];
-          const int apart = rsq >= radsum * radsum;
-          const int flagged = must_forget(jj);
-          bdel[0][nt] = dx;
-          bdel[1][nt] = dy;
-          bdel[2][nt] = dz;
-          brsq[nt] = rsq;
-          touching[nt] = jj;
-          forgotten[nf] = jj;
-          nt += 1 - apart;
-          nf += apart & flagged;
-        }
-        for (int q = 0; q < nf; ++q) forget(forgotten[q]);
-        stats.touching += nt;
-        // 2. the contacts, into the batch
-        for (int q = 0; q < nt; ++q) {
-          const int jj = touching[q];
-          enqueue(jj, jlist[jj] & d.neighmask, bdel[0][q], bdel[1][q], bdel[2][q], brsq[q]);
-        }
+        const double radj = d.radius[j];
+        bool owns_j;
+        double* const shear = pair_constants(i, radi, cflags, hist, jj, j, radj, owns_j);
+        pl::geometry(delx, dely, delz, std::sqrt(rsq), radi, radj, d.lever_contact, k);
+        pl::velocities(d, i, j, k.vrel, k.omega_i, k.omega_j);
+        law.template compute<Tally, Rolling>(k, cached_gamma, shear, d.dt, d.update_history, res, tally,
+                                             owns_j ? 1.0 : 0.5);
+        if (d.apply) pl::add_forces(d, i, j, owns_j, res);
+        if (d.virial) tally_virial(i, j, res.F, delx, dely, delz);
       }
     }
-  }
-  if constexpr (Split) {
-    if (batch.n > 0) pl::flush<Rolling>(d, law, batch, tally, tally_virial);
+  } else {
+    // the split traversal's batch (thread_local: one per thread, allocated once)
+    static thread_local ContactBatch batch_store;
+    ContactBatch& b = batch_store;
+    b.n = 0;
+    const FlatList& fl = flat_list(d);
+    const int npairs = static_cast<int>(fl.i.size());
+    stats.neighbours = npairs;
+    const int* const fi = fl.i.data();
+    const int* const fjj = fl.jj.data();
+    const int* const fj = fl.j.data();
+    for (int k0 = 0; k0 < npairs; k0 += kSlots) {
+      const int kn = npairs - k0 < kSlots ? npairs - k0 : kSlots;
+      int touching[kSlots], forgotten[kSlots];
+      double bdel[3][kSlots], brsq[kSlots];
+      int nt = 0, nf = 0;
+      // 1. which touch; which of the others forget
+      for (int q = 0; q < kn; ++q) {
+        const int p = k0 + q;
+        const int i = fi[p], j = fj[p];
+        const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1], dz = x[3 * i + 2] - x[3 * j + 2];
+        const double rsq = dx * dx + dy * dy + dz * dz;
+        const double radsum = d.radius[i] + d.radius[j];
+        const int apart = rsq >= radsum * radsum;
+        const int flagged = may_clear ? static_cast<int>(d.contact_flag[i][fjj[p]] != 0) : 0;
+        bdel[0][nt] = dx;
+        bdel[1][nt] = dy;
+        bdel[2][nt] = dz;
+        brsq[nt] = rsq;
+        touching[nt] = p;
+        forgotten[nf] = p;
+        nt += 1 - apart;
+        nf += apart & flagged;
+      }
+      for (int q = 0; q < nf; ++q) {
+        const int p = forgotten[q];
+        forget(d.contact_flag[fi[p]], d.history[fi[p]], fjj[p]);
+      }
+      stats.touching += nt;
+      // 2. the contacts, into the batch
+      for (int q = 0; q < nt; ++q) {
+        const int p = touching[q];
+        const int i = fi[p], jj = fjj[p], j = fj[p];
+        const int qb = b.n;
+        const double radi = d.radius[i], radj = d.radius[j];
+        bool owns_j;
+        double* const shear = pair_constants(i, radi, d.contact_flag ? d.contact_flag[i] : nullptr,
+                                             d.history ? d.history[i] : nullptr, jj, j, radj, owns_j);
+        b.del[0][qb] = bdel[0][q];
+        b.del[1][qb] = bdel[1][q];
+        b.del[2][qb] = bdel[2][q];
+        b.rsq[qb] = brsq[q];
+        b.radi[qb] = radi;
+        b.radj[qb] = radj;
+        double vrel[3], omega_i[3], omega_j[3];
+        pl::velocities(d, i, j, vrel, omega_i, omega_j);
+        for (int c = 0; c < 3; ++c) {
+          b.vrel[c][qb] = vrel[c];
+          b.omega_i[c][qb] = omega_i[c];
+          b.omega_j[c][qb] = omega_j[c];
+        }
+        b.gamma[qb] = cached_gamma;
+        b.weight[qb] = owns_j ? 1.0 : 0.5;
+        if constexpr (Rolling) {
+          b.kr[qb] = k.rolling.kr;
+          b.inv_kr[qb] = k.rolling.inv_kr;
+          b.lever[qb] = k.rolling.lever;
+          b.cr[qb] = k.rolling.cr;
+        }
+        constexpr int nh = Rolling ? 6 : 3;
+        for (int c = 0; c < nh; ++c) b.hist[c][qb] = shear[c];
+        b.i[qb] = i;
+        b.j[qb] = j;
+        b.owns_j[qb] = owns_j;
+        b.shear[qb] = shear;
+        if (++b.n == kBatch) pl::flush<Rolling>(d, law, b, tally, tally_virial);
+      }
+    }
+    if (b.n > 0) pl::flush<Rolling>(d, law, b, tally, tally_virial);
   }
   return stats;
 }

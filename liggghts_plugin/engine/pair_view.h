@@ -5,17 +5,29 @@
 // step. Each engine's pair style adds its history, masses and conventions.
 #pragma once
 
+#include <atomic>
+
 #include "atom.h"
 #include "contact/pair_loop.hpp"
 #include "force.h"
 #include "lammps.h"
 #include "neigh_list.h"
+#include "neighbor.h"
 #include "update.h"
 
 namespace collapse {
 namespace engine {
 
-inline contact::PairLoopView pair_view(LAMMPS_NS::LAMMPS* lmp, LAMMPS_NS::NeighList* list, int neighmask) {
+// A number for each pair style made in the process, none used twice (the
+// owner of the lists it hands over, PairLoopView::list_owner: two engine
+// instances one after the other count their builds from the same start).
+inline long long next_list_owner() {
+  static std::atomic<long long> n{0};
+  return ++n;
+}
+
+inline contact::PairLoopView pair_view(LAMMPS_NS::LAMMPS* lmp, LAMMPS_NS::NeighList* list, int neighmask,
+                                       long long list_owner) {
   contact::PairLoopView d;
   LAMMPS_NS::Atom* atom = lmp->atom;
   // the engines allocate a per-atom vector as one block (Memory::create /
@@ -36,6 +48,8 @@ inline contact::PairLoopView pair_view(LAMMPS_NS::LAMMPS* lmp, LAMMPS_NS::NeighL
   d.numneigh = list->numneigh;
   d.firstneigh = list->firstneigh;
   d.neighmask = neighmask;
+  d.list_builds = static_cast<long long>(lmp->neighbor->ncalls);
+  d.list_owner = list_owner;
   d.dt = lmp->update->dt;
   return d;
 }

@@ -64,7 +64,7 @@ void PairGranLSD<Tally>::compute(int eflag, int vflag) {
   ev_init(eflag, vflag);
 
   // the loop is contact/pair_loop.hpp's; here LAMMPS' arrays and conventions
-  collapse::contact::PairLoopView d = collapse::engine::pair_view(lmp, list, NEIGHMASK);
+  collapse::contact::PairLoopView d = collapse::engine::pair_view(lmp, list, NEIGHMASK, list_owner_);
   d.freeze_bit = freeze_group_bit;
   d.contact_flag = fix_history->firstflag;   // fix NEIGH_HISTORY's touch flags and values
   d.history = fix_history->firstvalue;

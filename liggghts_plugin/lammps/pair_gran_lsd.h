@@ -25,6 +25,7 @@
 #include "contact/linear_spring_dashpot.hpp"
 #include "contact/pair_loop.hpp"
 #include "contact/pair_options.hpp"
+#include "engine/pair_view.h"
 #include "pair_gran_hooke_history.h"
 
 namespace LAMMPS_NS {
@@ -55,6 +56,7 @@ class PairGranLSD : public PairGranLSDBase {
  private:
   Tally tally_;
   collapse::contact::PairLoopStats loop_stats_;  // the last pass's (contact/pair_loop.hpp)
+  const long long list_owner_ = collapse::engine::next_list_owner();  // (PairLoopView::list_owner)
 };
 
 // Creator for Force::pair_map["gran/lsd"] (and the plugin): picks the

@@ -94,7 +94,7 @@ void PairGranLSD<Tally>::compute_force(int eflag, int vflag, int addflag) {
   else evflag = vflag_fdotr = 0;
 
   // the loop is contact/pair_loop.hpp's; here LIGGGHTS' arrays and conventions
-  collapse::contact::PairLoopView d = collapse::engine::pair_view(lmp, list, NEIGHMASK);
+  collapse::contact::PairLoopView d = collapse::engine::pair_view(lmp, list, NEIGHMASK, list_owner_);
   d.mass = atom->mass;   // when the atoms have no per-atom mass
   d.type = atom->type;
   d.mass_override = fr_pair() ? mr_pair() : nullptr;   // fix rigid's masses

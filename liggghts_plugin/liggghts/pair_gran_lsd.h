@@ -23,6 +23,7 @@
 #include "contact/linear_spring_dashpot.hpp"
 #include "contact/pair_loop.hpp"
 #include "contact/pair_options.hpp"
+#include "engine/pair_view.h"
 
 namespace LAMMPS_NS {
 
@@ -62,6 +63,7 @@ class PairGranLSD : public PairGranLSDBase {
   void compute_force(int eflag, int vflag, int addflag) override;
   Tally tally_;
   collapse::contact::PairLoopStats loop_stats_;  // the last pass's (contact/pair_loop.hpp)
+  const long long list_owner_ = collapse::engine::next_list_owner();  // (PairLoopView::list_owner)
 };
 
 // Creator for the `gran` entry of Force::pair_map: our class for `model lsd`,

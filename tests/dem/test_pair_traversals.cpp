@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // GoogleTest on the pair loop's two traversals of a neighbour list
-// (liggghts_plugin/contact/pair_loop.hpp): in one pass, and split into
-// "which touch" and "their contacts". They must do the same operations on
+// (liggghts_plugin/contact/pair_loop.hpp): grain by grain in one pass, and
+// split into "which touch" and "their contacts" over the flat list (made
+// anew when the list's stamp moves: the list changes halfway). They must do the same operations on
 // the same values in the same order, so forces, torques, histories, contact
 // flags and tallies are equal to the bit, step after step, while contacts
 // open and close; and pair_loop must choose the split only for lists that
@@ -30,6 +31,7 @@ struct Cluster {
   std::vector<int> ilist, numneigh;
   std::vector<int*> firstneigh, firstflag;
   std::vector<double*> firsthist;
+  long long builds = -1;  // the list's stamp (PairLoopView::list_builds), -1: unknown
 
   Cluster(int n_, double box, unsigned seed) : n(n_) {
     std::mt19937_64 rng(seed);
@@ -76,6 +78,7 @@ struct Cluster {
     d.contact_flag = firstflag.data(); d.history = firsthist.data();
     d.stride = 6; d.offset = 0; d.size = 6;
     d.dt = dt;
+    d.list_builds = builds;
     return d;
   }
   // velocity and spin half kick, drift (the forces of the last pass)
@@ -95,18 +98,35 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
-void compare_traversals(bool rolling) {
+// The list changed as a build would change it: every third grain loses its
+// last neighbour (the pair is then not computed), and the stamp moves on
+// when the list carries one.
+void shorten_list(Cluster& c) {
+  for (int i = 0; i < c.n; i += 3)
+    if (c.numneigh[i] > 0) --c.numneigh[i];
+  if (c.builds >= 0) ++c.builds;
+}
+
+// stamped: the list carries a stamp, so the split traversal's flat copy is
+// kept from pass to pass and made anew only when the stamp moves (at the
+// list change of step 150); else it is made at every pass.
+void compare_traversals(bool rolling, bool stamped) {
   LinearSpringDashpot law;
   law.set(2e3, 1.6e3, 0.6, 0.5, 1.0);
   if (rolling) law.rolling.set(0.4, 0.3);
   // 600 spheres of about 1 mm in a box of 8.5 mm: a dense, jammed cluster
   // whose overlaps push it apart, so that contacts open during the run
   Cluster a(600, 8.5e-3, 7), b(600, 8.5e-3, 7);
+  if (stamped) a.builds = b.builds = 0;
   const double dt = 2e-6;
   EnergyTally ta, tb;
   auto no_virial = [](int, int, const double*, double, double, double) {};
   long touched_first = -1, touched_last = -1;
   for (int step = 0; step < 300; ++step) {
+    if (step == 150) {
+      shorten_list(a);
+      shorten_list(b);
+    }
     const PairLoopView da = a.view(dt), db = b.view(dt);
     ta.reset_elastic();
     tb.reset_elastic();
@@ -144,8 +164,9 @@ void compare_traversals(bool rolling) {
 
 }  // namespace
 
-TEST(PairTraversals, OnePassAndSplitAreBitIdentical) { compare_traversals(false); }
-TEST(PairTraversals, OnePassAndSplitAreBitIdenticalWithRolling) { compare_traversals(true); }
+TEST(PairTraversals, OnePassAndSplitAreBitIdentical) { compare_traversals(false, true); }
+TEST(PairTraversals, OnePassAndSplitAreBitIdenticalWithRolling) { compare_traversals(true, true); }
+TEST(PairTraversals, OnePassAndSplitAreBitIdenticalWithAnUnstampedList) { compare_traversals(true, false); }
 
 // The split is chosen for a list that touches in part, not for one that
 // touches nowhere or everywhere (or for the first pass, with no record).
