@@ -287,8 +287,9 @@ void flush(const PairLoopView& d, const LinearSpringDashpot& law, ContactBatch& 
 // neighbours in the half list of a packed column, and a loop over each
 // grain's few neighbours ends at a count no predictor learns, about twice a
 // grain). Made anew when the engine has built its list since (list_builds),
-// or the list's arrays or length are not those it was made from; with
-// list_builds unknown (-1), at every pass.
+// when another pair style hands over its list (list_owner), or when the
+// list's arrays or its number of grains are not those it was made from;
+// with list_builds unknown (-1), at every pass.
 struct FlatList {
   long long builds = -1, owner = 0;
   const int* ilist = nullptr;
