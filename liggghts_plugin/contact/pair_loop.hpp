@@ -65,9 +65,8 @@ struct PairLoopView {
   bool virial = false;        // call the engine's virial tally
   // the engine's count of neighbour builds when the list was handed over
   // (Neighbor::ncalls; -1: unknown), and which pair style holds it (a
-  // number no other pair style of the process has): the split traversal
-  // keeps a flat copy of the list's (i, jj, j) and makes it anew when
-  // either, the list's arrays or its length change
+  // number no other pair style of the process has): they tell the split
+  // traversal when its flat copy of the list is stale (FlatList)
   long long list_builds = -1;
   long long list_owner = 0;
 };

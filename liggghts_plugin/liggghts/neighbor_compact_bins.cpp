@@ -138,7 +138,7 @@ void NeighborCompactBins::build_compact(NeighList* list) {
   }
 
   // 3. the atoms copied bin by bin from the engine's linked lists
-  start_.assign(nbins + 1, 0);
+  start_.resize(nbins + 1);  // every entry written below
   index_.resize(nall);
   cx_.resize(nall), cy_.resize(nall), cz_.resize(nall), crad_.resize(nall);
   bin_of_.resize(nall);

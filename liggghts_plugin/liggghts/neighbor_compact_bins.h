@@ -35,6 +35,7 @@
 // run before it starts.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "neighbor.h"
@@ -49,8 +50,6 @@ class NeighborCompactBins : public Neighbor {
   // that is none of the three returns false with the message in `error`
   static bool mode_from_environment(Mode& mode, std::string& error);
   ~NeighborCompactBins() override;
-  bigint builds_compact() const { return builds_compact_; }
-  bigint builds_checked() const { return builds_checked_; }
 
  protected:
   void choose_build(int index, NeighRequest* rq) override;
