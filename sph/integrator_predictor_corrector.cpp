@@ -289,13 +289,14 @@ struct PredictorCorrector {
     }
   }
 
-  // One half of the step for every material particle (an even split over
-  // the threads; each particle's update reads and writes only its own rows),
-  // then the wall particles' density.
+  // One half of the step for every material particle (an even split into
+  // the parts, whose tallies are summed in part order, the threads taking
+  // whole parts; each particle's update reads and writes only its own
+  // rows), then the wall particles' density.
   static UpdateFlags run(const UpdateContext& c, ParticleState& s, const StageRates& r, Tallies& all, double dt,
                          bool predictor) {
-    const int T = c.threads;
-    std::vector<StepTallies> part(T);
+    const int T = c.threads, P = c.parts;
+    std::vector<StepTallies> part(P);
     UpdateConstants k;
     k.gravity = c.p.gravity;
     k.base_D = c.p.base_repulsion_D;
@@ -312,11 +313,14 @@ struct PredictorCorrector {
 #pragma omp parallel num_threads(T)
     {
       const int t = omp_get_thread_num();
-      const ThreadShare share = even_share(static_cast<long>(s.n), T, t);
-      StepTallies tl;
-      if (predictor) update_range<true>(k, c.dp, s, r, share.b, share.e, dt, tl);
-      else update_range<false>(k, c.dp, s, r, share.b, share.e, dt, tl);
-      part[t] = tl;
+      const ThreadShare parts = even_share(P, T, t);
+      for (long u = parts.b; u < parts.e; ++u) {
+        const ThreadShare share = even_share(static_cast<long>(s.n), P, static_cast<int>(u));
+        StepTallies tl;
+        if (predictor) update_range<true>(k, c.dp, s, r, share.b, share.e, dt, tl);
+        else update_range<false>(k, c.dp, s, r, share.b, share.e, dt, tl);
+        part[u] = tl;
+      }
     }
     if (c.p.wall) c.wall.integrate_density(r.wdrho[0].data(), dt, predictor);
     if (!predictor) return finish(c, part, dt, all);

@@ -21,13 +21,14 @@ namespace sph {
 // What the update reads besides the state: the parameters, the material
 // model, the cylinder (clamp and density, only when p.wall), the time t at
 // the start of the step, the neighbour skin (search radius less kernel
-// support) and the thread count.
+// support), the thread count and the number of parts its tallies are
+// summed in (thread_share.hpp; threads <= parts).
 struct UpdateContext {
   const SolverParams& p;
   const DruckerPragerBui2008& dp;
   DynamicBoundaryCrespo2007& wall;
   double t, skin;
-  int threads;
+  int threads, parts;
 };
 
 // What the corrector found: something moved more than half the skin since

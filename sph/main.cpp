@@ -20,7 +20,8 @@ namespace {
 void usage(std::ostream& os) {
   os << "usage: sph CASE.toml [-o OUT.h5] [--steps N] [--threads N] [--resume] [--overwrite] [--quiet]\n"
         "       sph --check CASE.toml      print the resolved case (JSON) and exit\n"
-        "       --threads N (default: OMP_NUM_THREADS when set, else 2)\n"
+        "       --threads N (default: OMP_NUM_THREADS when set, else 2; the same run on 1 or 2;\n"
+        "                    SIGUSR1 / SIGUSR2 during the run: one thread more / fewer)\n"
         "       --overwrite replaces an OUT.h5 that holds the completed run of another case\n";
 }
 

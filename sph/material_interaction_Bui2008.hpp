@@ -139,6 +139,20 @@ inline void add_velocity_gradient_row(double* L, double c, const double u[3], co
   L[8] -= cu2 * g[2];
 }
 
+// Where one part's pairs add the rate rows of their particles
+// (pair_loop.cpp): a row below `split` into the part's own buffers (acc,
+// drho, L), to be added to the other parts' in part order; a row from
+// split on, which no earlier part writes, straight into part 0's buffers
+// (acc0, drho0, L0), where the sums end. Part 0 has split = 0 and its own
+// buffers are part 0's.
+struct RateRows {
+  double *acc, *drho, *L, *acc0, *drho0, *L0;
+  long split;
+  double* a(long j) const { return (j < split ? acc : acc0) + 3 * j; }
+  double* d(long j) const { return (j < split ? drho : drho0) + j; }
+  double* l(long j) const { return (j < split ? L : L0) + 9 * j; }
+};
+
 // The vectorised pair loops (material_pairs, and wall_pairs of
 // dynamic_boundary_Crespo2007.hpp) take a particle's list in blocks of
 // kPairBlock neighbours and SIMD vectors of kPairLanes.
@@ -162,8 +176,8 @@ constexpr int kPairBlock = 64, kPairLanes = 8;
 }
 
 // The material pairs of particle i (its half list nb[0, count), j > i):
-// adds the pair terms to i's sums ri and to j's rows of the thread's
-// buffers acc, drho, L. The list is taken in blocks of kPairBlock neighbours,
+// adds the pair terms to i's sums ri and to j's rows (rows: the part's
+// buffers or part 0's). The list is taken in blocks of kPairBlock neighbours,
 // each in three passes:
 //   1. the neighbours within the support, in list order (branch-free: a
 //      quarter of the listed pairs are in the skin, at random);
@@ -185,8 +199,7 @@ constexpr int kPairBlock = 64, kPairLanes = 8;
 template <class Kern, bool AV, bool AS, bool Powers>
 [[gnu::always_inline]] inline void material_pairs(const Kern kern, const ArtificialViscosityMonaghan1992 av,
                            const ArtificialStressGray2001& as, const StageView s, long i, const ParticleI pi,
-                           const int* nb, int count, RatesI& ri, double* acc, double* drho, double* L,
-                           StagePowers& pw) {
+                           const int* nb, int count, RatesI& ri, const RateRows rows, StagePowers& pw) {
   const double m = s.m;
   const double mi = m * pi.inv_rho;  // m_i / rho_i, the coefficient of j's velocity gradient
   // array bases as locals (the vectoriser does not take them through the
@@ -288,9 +301,10 @@ template <class Kern, bool AV, bool AS, bool Powers>
           ri.a[d] += fa[d];
         }
       }
-      for (int d = 0; d < 3; ++d) acc[3 * j + d] -= f[d];
-      drho[j] += bdr[k];
-      add_velocity_gradient_row(L + 9 * j, mi, u, g);
+      double* const aj = rows.a(j);
+      for (int d = 0; d < 3; ++d) aj[d] -= f[d];
+      *rows.d(j) += bdr[k];
+      add_velocity_gradient_row(rows.l(j), mi, u, g);
     }
   }
 }

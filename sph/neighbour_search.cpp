@@ -5,21 +5,24 @@
 
 #include <algorithm>
 
+#include "sph/thread_share.hpp"
+
 namespace sph {
 
-void CellLinkedSearch::size(std::size_t n, int threads) {
+void CellLinkedSearch::size(std::size_t n, int parts) {
   cell_of_.resize(n);
   order_.resize(n);
   scratch_.reserve(std::max<std::size_t>(9 * n, 64));
   scratch_id_.reserve(n);
-  pl_.lists.assign(threads, {});
-  for (auto& l : pl_.lists) l.reserve(64 * (n / threads + 1));
+  pl_.lists.assign(parts, {});
+  for (auto& l : pl_.lists) l.reserve(64 * (n / parts + 1));
   pl_.begin.resize(n);
   pl_.n_mat.resize(n);
   pl_.n_mirror.resize(n);
   pl_.n_wall.resize(n);
-  pl_.range.resize(threads + 1);
-  pl_.rows_end.resize(threads);
+  pl_.range.resize(parts + 1);
+  pl_.rows_end.resize(parts);
+  pl_.split.resize(parts);
 }
 
 void CellLinkedSearch::reserve_extras(std::size_t cap) {
@@ -98,15 +101,15 @@ void CellLinkedSearch::bin_extras(const ExtraParticles& ex) {
   }
 }
 
-void CellLinkedSearch::balance_threads(long n, int threads) {
-  // Thread t builds and evaluates the pair lists of particles
-  // [range[t], range[t+1]). An even split by particle count would give thread 0
-  // the base layer with all its mirror pairs (54 % of the pair work with 2
-  // threads on the paper's a = 2 column), so the split is by estimated pair
+void CellLinkedSearch::balance_parts(long n, int parts) {
+  // Part t holds the pair lists of particles [range[t], range[t+1]). An
+  // even split by particle count would give part 0 the base layer with all
+  // its mirror pairs (54 % of the pair work in 2 parts on the paper's a = 2
+  // column), and the threads take whole parts, so the split is by estimated pair
   // work instead: a particle's candidates are the material particles of its
   // 27 cells (half of them: half lists) and the extras there. From the cell
   // counts of the current state only, so a resumed run splits the same way.
-  const int T = threads;
+  const int T = parts;
   pl_.range[0] = 0;
   pl_.range[T] = n;
   if (T == 1) return;
@@ -136,53 +139,55 @@ void CellLinkedSearch::balance_threads(long n, int threads) {
   }
 }
 
-void CellLinkedSearch::build_lists(const ParticleState& s, const ExtraParticles& ex, double cut2, int threads) {
-  const int T = threads;
-#pragma omp parallel num_threads(T)
+void CellLinkedSearch::build_lists(const ParticleState& s, const ExtraParticles& ex, double cut2, int parts,
+                                   int threads) {
+#pragma omp parallel num_threads(threads)
   {
-    const int t = omp_get_thread_num();
-    std::vector<int>& list = pl_.lists[t];
-    list.clear();
-    thread_local std::vector<int> walls;
-    walls.clear();
-    long rows_end = pl_.range[t + 1];
-    for (long i = pl_.range[t]; i < pl_.range[t + 1]; ++i) {
-      int c[3] = {0, 0, 0};
-      grid_.coords(&s.pos[3 * i], c);
-      const double xi = s.pos[3 * i], yi = s.pos[3 * i + 1], zi = s.pos[3 * i + 2];
-      pl_.begin[i] = static_cast<long>(list.size());
-      int cm = 0, cg = 0;
+    const ThreadShare mine = even_share(parts, threads, omp_get_thread_num());
+    for (int t = static_cast<int>(mine.b); t < static_cast<int>(mine.e); ++t) {
+      std::vector<int>& list = pl_.lists[t];
+      list.clear();
+      thread_local std::vector<int> walls;
       walls.clear();
-      for (int pass = 0; pass < 2; ++pass) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const int z = c[2] + dz;
-          if (z < 0 || z >= grid_.dims[2]) continue;
-          for (int dy = -1; dy <= 1; ++dy) {
-            const int y = c[1] + dy;
-            if (y < 0 || y >= grid_.dims[1]) continue;
-            for (int dx = -1; dx <= 1; ++dx) {
-              const int x = c[0] + dx;
-              if (x < 0 || x >= grid_.dims[0]) continue;
-              const long cell = (static_cast<long>(z) * grid_.dims[1] + y) * grid_.dims[0] + x;
-              if (pass == 0) {
-                for (long j = std::max<long>(cstart_[cell], i + 1); j < cstart_[cell + 1]; ++j) {
-                  const double ax = xi - s.pos[3 * j], ay = yi - s.pos[3 * j + 1], az = zi - s.pos[3 * j + 2];
-                  if (ax * ax + ay * ay + az * az < cut2) {
-                    list.push_back(static_cast<int>(j));
-                    rows_end = std::max(rows_end, j + 1);
-                    ++cm;
+      long rows_end = pl_.range[t + 1];
+      for (long i = pl_.range[t]; i < pl_.range[t + 1]; ++i) {
+        int c[3] = {0, 0, 0};
+        grid_.coords(&s.pos[3 * i], c);
+        const double xi = s.pos[3 * i], yi = s.pos[3 * i + 1], zi = s.pos[3 * i + 2];
+        pl_.begin[i] = static_cast<long>(list.size());
+        int cm = 0, cg = 0;
+        walls.clear();
+        for (int pass = 0; pass < 2; ++pass) {
+          for (int dz = -1; dz <= 1; ++dz) {
+            const int z = c[2] + dz;
+            if (z < 0 || z >= grid_.dims[2]) continue;
+            for (int dy = -1; dy <= 1; ++dy) {
+              const int y = c[1] + dy;
+              if (y < 0 || y >= grid_.dims[1]) continue;
+              for (int dx = -1; dx <= 1; ++dx) {
+                const int x = c[0] + dx;
+                if (x < 0 || x >= grid_.dims[0]) continue;
+                const long cell = (static_cast<long>(z) * grid_.dims[1] + y) * grid_.dims[0] + x;
+                if (pass == 0) {
+                  for (long j = std::max<long>(cstart_[cell], i + 1); j < cstart_[cell + 1]; ++j) {
+                    const double ax = xi - s.pos[3 * j], ay = yi - s.pos[3 * j + 1], az = zi - s.pos[3 * j + 2];
+                    if (ax * ax + ay * ay + az * az < cut2) {
+                      list.push_back(static_cast<int>(j));
+                      rows_end = std::max(rows_end, j + 1);
+                      ++cm;
+                    }
                   }
-                }
-              } else {
-                for (long q = ecstart_[cell]; q < ecstart_[cell + 1]; ++q) {
-                  const int k = eorder_[q];
-                  const double ax = xi - ex.pos[3 * k], ay = yi - ex.pos[3 * k + 1], az = zi - ex.pos[3 * k + 2];
-                  if (ax * ax + ay * ay + az * az < cut2) {
-                    if (static_cast<std::size_t>(k) < ex.nm) {
-                      list.push_back(k);
-                      ++cg;
-                    } else {
-                      walls.push_back(k);
+                } else {
+                  for (long q = ecstart_[cell]; q < ecstart_[cell + 1]; ++q) {
+                    const int k = eorder_[q];
+                    const double ax = xi - ex.pos[3 * k], ay = yi - ex.pos[3 * k + 1], az = zi - ex.pos[3 * k + 2];
+                    if (ax * ax + ay * ay + az * az < cut2) {
+                      if (static_cast<std::size_t>(k) < ex.nm) {
+                        list.push_back(k);
+                        ++cg;
+                      } else {
+                        walls.push_back(k);
+                      }
                     }
                   }
                 }
@@ -190,14 +195,15 @@ void CellLinkedSearch::build_lists(const ParticleState& s, const ExtraParticles&
             }
           }
         }
+        pl_.n_mat[i] = cm;
+        pl_.n_mirror[i] = cg;
+        pl_.n_wall[i] = static_cast<int>(walls.size());
+        list.insert(list.end(), walls.begin(), walls.end());
       }
-      pl_.n_mat[i] = cm;
-      pl_.n_mirror[i] = cg;
-      pl_.n_wall[i] = static_cast<int>(walls.size());
-      list.insert(list.end(), walls.begin(), walls.end());
+      pl_.rows_end[t] = rows_end;
     }
-    pl_.rows_end[t] = rows_end;
   }
+  for (int t = 0; t < parts; ++t) pl_.split[t] = t == 0 ? 0 : std::max(pl_.split[t - 1], pl_.rows_end[t - 1]);
 }
 
 }  // namespace sph

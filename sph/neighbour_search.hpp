@@ -4,9 +4,9 @@
 // per-particle array of the state permuted alike); boundary ("extra")
 // particles are binned by index. The pair lists are half lists for
 // material-material pairs (j > i) and full lists of boundary neighbours, kept
-// per thread for a static partition of the material particles, balanced by
-// pair work, so that the pair loops of every stage run without locks and in
-// a fixed order. The solver (solver.cpp) calls it at each rebuild: sort,
+// per part of a static partition of the material particles, balanced by
+// pair work (the parts of thread_share.hpp: whole parts to a thread), so
+// that the pair loops of every stage run without locks and in a fixed order. The solver (solver.cpp) calls it at each rebuild: sort,
 // then (after it has placed the boundary particles) bin, balance, build.
 #pragma once
 
@@ -52,29 +52,35 @@ struct CellGrid {
   }
 };
 
-// Per-thread neighbour lists. For material particle i (in thread t's range):
+// Per-part neighbour lists. For material particle i (in part t's range):
 //   begin[i] .. begin[i] + n_mat[i]            material j > i
 //   ... + n_mirror[i]                          mirror extras (ghosts, images)
 //   ... + n_wall[i]                            wall extras
 // stored in lists[t].
 struct PairLists {
-  std::vector<std::vector<int>> lists;  // per thread
+  std::vector<std::vector<int>> lists;  // per part
   std::vector<long> begin;
   std::vector<int> n_mat, n_mirror, n_wall;
-  std::vector<long> range;  // thread t handles [range[t], range[t+1])
-  // The material rows thread t's pairs write (its i and their j > i):
+  std::vector<long> range;  // part t holds [range[t], range[t+1])
+  // The material rows part t's pairs write (its i and their j > i):
   // [range[t], rows_end[t]). Its rate buffers are zeroed and reduced on these
-  // rows only, so that a thread does not clear or read, every stage, the
-  // rows that only the other threads' pairs touch.
+  // rows only, so that a part does not clear or read, every stage, the
+  // rows that only the other parts' pairs touch.
   std::vector<long> rows_end;
+  // The first row from which part t's rows are written by no earlier part:
+  // split[t] = max(rows_end[u], u < t), split[0] = 0. Part t adds the rows
+  // from there on straight into part 0's rate buffers (RateRows,
+  // material_interaction_Bui2008.hpp), so only the rows two parts write
+  // are summed after the pairs.
+  std::vector<long> split;
 };
 
 // The search's state between two rebuilds: the grid, the cell of every
 // particle, the lists.
 class CellLinkedSearch {
  public:
-  // Arrays for n material particles on `threads` threads.
-  void size(std::size_t n, int threads);
+  // Arrays for n material particles in `parts` parts.
+  void size(std::size_t n, int parts);
   // Capacity for `cap` boundary particles.
   void reserve_extras(std::size_t cap);
   // A grid of cells of size `cutoff` over the material, and the material
@@ -82,10 +88,11 @@ class CellLinkedSearch {
   void sort_material(ParticleState& s, double cutoff);
   // The boundary particles binned in the material's grid.
   void bin_extras(const ExtraParticles& ex);
-  // The particle range of each thread, by estimated pair work (lists().range).
-  void balance_threads(long n, int threads);
-  // Each thread's pair lists within the squared distance cut2.
-  void build_lists(const ParticleState& s, const ExtraParticles& ex, double cut2, int threads);
+  // The particle range of each part, by estimated pair work (lists().range).
+  void balance_parts(long n, int parts);
+  // Each part's pair lists within the squared distance cut2, built on
+  // `threads` threads (whole parts each; threads <= parts).
+  void build_lists(const ParticleState& s, const ExtraParticles& ex, double cut2, int parts, int threads);
   const PairLists& lists() const { return pl_; }
 
  private:

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <vector>
 
 #include "sph/dynamic_boundary_Crespo2007.hpp"
 #include "sph/ghost_base_Bui2008.hpp"
@@ -18,9 +19,11 @@ namespace sph {
 // (material_interaction_Bui2008.hpp), the mirror pairs of the base
 // (ghost_base_Bui2008.hpp) and the wall pairs of the cylinder
 // (dynamic_boundary_Crespo2007.hpp), composed at compile time for the
-// features that are on. Each thread sums into its own buffers over the pair
-// lists of its particle range; the buffers are then reduced in thread order
-// (deterministic for a given thread count).
+// features that are on. The particles are split into parts (by pair work,
+// thread_share.hpp), each with its pair lists and its buffers, into which
+// its pairs sum; the buffers are then reduced in part order. A thread takes
+// whole parts, so the rates are the same to the bit on any thread count up
+// to the number of parts.
 template <class Kern, bool AV, bool AS, bool Wall, bool FreeSlip>
 struct RatesKernel {
   // The arrays of the stage, as the pair functions read them.
@@ -51,10 +54,8 @@ struct RatesKernel {
   }
 
   // The stage's per-particle terms of the thread's even share [b, e): 1/rho,
-  // sigma/rho^2, the artificial stress R; and the thread's buffers zeroed on
-  // the rows its pairs write (pl.range[t], pl.rows_end[t]).
-  static void prepare(const PairContext& c, const ParticleState& s, const PairLists& pl, std::size_t nw, bool half,
-                      int t, long b, long e, StageRates& r) {
+  // sigma/rho^2, the artificial stress R.
+  static void prepare(const PairContext& c, const ParticleState& s, bool half, long b, long e, StageRates& r) {
     const double* R = s.density(half).data();
     const double* S = s.stress(half).data();
     for (long i = b; i < e; ++i) {
@@ -64,14 +65,25 @@ struct RatesKernel {
       for (int k = 0; k < 6; ++k) r.sr2[6 * i + k] = S[6 * i + k] * ir2;
       if constexpr (AS) r.astens[i] = c.as.tensor(S + 6 * i, R[i], &r.asR[6 * i]);
     }
-    const long lo = pl.range[t], hi = pl.rows_end[t];
-    std::fill(r.acc[t].begin() + 3 * lo, r.acc[t].begin() + 3 * hi, 0.0);
-    std::fill(r.drho[t].begin() + lo, r.drho[t].begin() + hi, 0.0);
-    std::fill(r.L[t].begin() + 9 * lo, r.L[t].begin() + 9 * hi, 0.0);
+  }
+
+  // The rows part t's pairs write (pl.range[t] .. pl.rows_end[t]) zeroed
+  // where they add them (RateRows: its buffers below pl.split[t], part 0's
+  // from there on), and its wall rows.
+  static void zero(const PairLists& pl, std::size_t nw, int t, StageRates& r) {
+    const long lo = pl.range[t], hi = pl.rows_end[t], split = t == 0 ? 0 : pl.split[t];
+    const auto clear = [&r](int u, long b, long e) {
+      if (b >= e) return;
+      std::fill(r.acc[u].begin() + 3 * b, r.acc[u].begin() + 3 * e, 0.0);
+      std::fill(r.drho[u].begin() + b, r.drho[u].begin() + e, 0.0);
+      std::fill(r.L[u].begin() + 9 * b, r.L[u].begin() + 9 * e, 0.0);
+    };
+    clear(t, lo, std::min(hi, split));
+    clear(0, std::max(lo, split), hi);
     if constexpr (Wall) std::fill(r.wdrho[t].begin(), r.wdrho[t].begin() + nw, 0.0);
   }
 
-  // The pairs of thread t's own pair lists: the particle range the lists were
+  // The pairs of part t's pair lists: the particle range the lists were
   // built for (balanced by pair work), not the even split. The tallies go
   // to r.power[t] (pw, a local that is not returned, stays in registers),
   // when Powers: only the stage at y_{1/2} (half), whose powers the step's
@@ -84,9 +96,8 @@ struct RatesKernel {
                     StageRates& r) {
     const ArtificialViscosityMonaghan1992 av = c.av;
     const ArtificialStressGray2001& as = c.as;
-    double* acc = r.acc[t].data();
-    double* drho = r.drho[t].data();
-    double* L = r.L[t].data();
+    const RateRows rows{r.acc[t].data(), r.drho[t].data(), r.L[t].data(), r.acc[0].data(), r.drho[0].data(),
+                        r.L[0].data(), t == 0 ? 0 : pl.split[t]};
     double* wdrho = Wall ? r.wdrho[t].data() : nullptr;
     const int* list = pl.lists[t].data();
     StagePowers pw;
@@ -95,7 +106,7 @@ struct RatesKernel {
       RatesI ri;
       const int* nb = list + pl.begin[i];
       const int cm = pl.n_mat[i], cg = pl.n_mirror[i];
-      material_pairs<Kern, AV, AS, Powers>(kern, av, as, v, i, pi, nb, cm, ri, acc, drho, L, pw);
+      material_pairs<Kern, AV, AS, Powers>(kern, av, as, v, i, pi, nb, cm, ri, rows, pw);
       r.mirror_az[i] = mirror_pairs<Kern, AV, AS, Powers>(kern, av, as, v, i, pi, nb + cm, cg, ri, pw);
       if constexpr (Wall) {
         const int cw = pl.n_wall[i];
@@ -103,42 +114,66 @@ struct RatesKernel {
         wall_pairs<Kern, AV, FreeSlip, Powers>(kern, av, v, pi, nb + cm + cg, cw, ri, wdrho, pw, wax, way);
         r.wall_an[i] = wall_normal_force(cw, pi.x[0], pi.x[1], wax, way);
       }
-      for (int d = 0; d < 3; ++d) acc[3 * i + d] += ri.a[d];
-      drho[i] += ri.dr;
-      for (int c = 0; c < 9; ++c) L[9 * i + c] += ri.l[c];
+      double* const ai = rows.a(i);
+      double* const li = rows.l(i);
+      for (int d = 0; d < 3; ++d) ai[d] += ri.a[d];
+      *rows.d(i) += ri.dr;
+      for (int c = 0; c < 9; ++c) li[c] += ri.l[c];
     }
     pw.mirror_fz *= v.m;
     r.power[t] = pw;
   }
 
-  // Sums the threads' buffers into thread 0's, in thread order, on the rows
-  // of thread t's range (and the thread's even share of the wall
-  // particles): a row takes the buffers of the threads whose pairs wrote it
-  // (range[u] <= i < rows_end[u]). The others' rows, not cleared, are left
-  // out; when every buffer was cleared whole they added +0, which changes
-  // no sum here (a sum of the pair terms from +0 is never -0), so the bits
-  // are the same.
-  static void reduce(const PairLists& pl, int T, std::size_t nw, int t, StageRates& r) {
-    double* acc0 = r.acc[0].data();
-    double* drho0 = r.drho[0].data();
-    double* L0 = r.L[0].data();
-    for (long i = pl.range[t]; i < pl.range[t + 1]; ++i) {
-      double a[3] = {0, 0, 0}, d = 0, l[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-      for (int u = 0; u < T; ++u) {
-        if (i < pl.range[u] || i >= pl.rows_end[u]) continue;
-        for (int c = 0; c < 3; ++c) a[c] += r.acc[u][3 * i + c];
-        d += r.drho[u][i];
-        for (int c = 0; c < 9; ++c) l[c] += r.L[u][9 * i + c];
+  // Sums the parts' buffers into part 0's, in part order, on the rows of
+  // part t's range (and the part's even share of the wall particles): a
+  // row takes the buffers of the parts whose pairs wrote it (range[u] <= i
+  // < rows_end[u]), in part order, from +0. The others' rows, not cleared,
+  // are left out; when every buffer was cleared whole they added +0, which
+  // changes no sum here (a sum of the pair terms from +0 is never -0), so
+  // the bits are the same; for the same reason +0 + b is b, so a row one
+  // part wrote is that part's row. The range is cut where the set of parts
+  // that wrote its rows changes, and each piece is summed as whole arrays.
+  // The first part that wrote a row added it into part 0's buffers when no
+  // earlier part writes the row (RateRows): there it is kept; the others'
+  // rows, in their own buffers, are added (a row whose first part kept it
+  // in its own is copied first, but every part's first rows are below its
+  // split only where an earlier part writes them too).
+  static void reduce(const PairLists& pl, int P, std::size_t nw, int t, StageRates& r) {
+    thread_local std::vector<long> cuts;
+    cuts.assign({pl.range[t], pl.range[t + 1]});
+    for (int u = 0; u < P; ++u)
+      for (long c : {pl.range[u], pl.rows_end[u]})
+        if (c > pl.range[t] && c < pl.range[t + 1]) cuts.push_back(c);
+    std::sort(cuts.begin(), cuts.end());
+    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+      const long b = cuts[k], e = cuts[k + 1];
+      if (b == e) continue;
+      bool first = true;  // no part's rows in part 0's buffer yet
+      for (int u = 0; u < P; ++u) {
+        if (b < pl.range[u] || b >= pl.rows_end[u]) continue;  // (the same for every row of [b, e))
+        if (u == 0 || b >= pl.split[u]) {
+          first = false;  // already there (part u added these rows into part 0's buffers)
+          continue;
+        }
+        const auto sum = [first, b, e](std::vector<double>& to, const std::vector<double>& from, int comps) {
+          double* dst = to.data() + comps * b;
+          const double* src = from.data() + comps * b;
+          const long n = comps * (e - b);
+          if (first) std::copy(src, src + n, dst);
+          else
+            for (long q = 0; q < n; ++q) dst[q] += src[q];
+        };
+        sum(r.acc[0], r.acc[u], 3);
+        sum(r.drho[0], r.drho[u], 1);
+        sum(r.L[0], r.L[u], 9);
+        first = false;
       }
-      for (int c = 0; c < 3; ++c) acc0[3 * i + c] = a[c];
-      drho0[i] = d;
-      for (int c = 0; c < 9; ++c) L0[9 * i + c] = l[c];
     }
     if constexpr (Wall) {
-      const ThreadShare ws = even_share(static_cast<long>(nw), T, t);
+      const ThreadShare ws = even_share(static_cast<long>(nw), P, t);
       double* w0 = r.wdrho[0].data();
       for (long w = ws.b; w < ws.e; ++w)
-        for (int u = 1; u < T; ++u) w0[w] += r.wdrho[u][w];
+        for (int u = 1; u < P; ++u) w0[w] += r.wdrho[u][w];
     }
   }
 
@@ -147,20 +182,25 @@ struct RatesKernel {
     const Kern kern(c.h);
     StageView v = view(c, s, x, r, half);
     v.supp2 = kern.support2;
-    const int T = c.threads;
+    const int T = c.threads, P = c.parts;
 #pragma omp parallel num_threads(T)
     {
       const int t = omp_get_thread_num();
       const ThreadShare share = even_share(static_cast<long>(s.n), T, t);
-      prepare(c, s, pl, x.nw, half, t, share.b, share.e, r);
+      const ThreadShare parts = even_share(P, T, t);  // the thread's parts
+      prepare(c, s, half, share.b, share.e, r);
+      for (long u = parts.b; u < parts.e; ++u) zero(pl, x.nw, static_cast<int>(u), r);
 #pragma omp barrier
-      if (half) pairs<true>(c, pl, v, kern, t, r);
-      else pairs<false>(c, pl, v, kern, t, r);
+      for (long u = parts.b; u < parts.e; ++u) {
+        if (half) pairs<true>(c, pl, v, kern, static_cast<int>(u), r);
+        else pairs<false>(c, pl, v, kern, static_cast<int>(u), r);
+      }
 #pragma omp barrier
-      if (T > 1) reduce(pl, T, x.nw, t, r);
+      if (P > 1)
+        for (long u = parts.b; u < parts.e; ++u) reduce(pl, P, x.nw, static_cast<int>(u), r);
     }
     StagePowers sum;
-    for (int u = 0; u < T; ++u) {
+    for (int u = 0; u < P; ++u) {
       const StagePowers& p = r.power[u];
       sum.av += p.av;
       sum.wall += p.wall;

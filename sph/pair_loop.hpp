@@ -20,18 +20,19 @@
 namespace sph {
 
 // What the pair loop reads besides the state: the numerical terms, the
-// smoothing length h, the particle mass and the thread count (the pair
-// lists are per thread, built for that many).
+// smoothing length h, the particle mass, the thread count and the number of
+// parts the sums are taken in (thread_share.hpp: the pair lists and the
+// rate buffers are per part, built for that many; threads <= parts).
 struct PairContext {
   const ArtificialViscosityMonaghan1992& av;
   const ArtificialStressGray2001& as;
   double h, mass;
-  int threads;
+  int threads, parts;
 };
 
 // The rates of the stage at y_n (half = false) or at y_{1/2}, the extras
 // refreshed for that stage: rates(context, state, extras, lists, half, out).
-// out's buffers are sized for the state (StageRates), its totals in thread
+// out's buffers are sized for the state (StageRates), its totals in part
 // 0's buffers and out.sum. The powers (out.power, out.sum) are those of the
 // stage at y_{1/2} (half = true), which the step integrates; at y_n they are
 // left out (zero), except the wall's work (wall_pairs says why).

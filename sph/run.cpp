@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 #include "sph/run.hpp"
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +20,18 @@
 #include "common/progress.hpp"
 
 namespace sph {
+
+namespace {
+// Requests to change the thread count (SIGUSR1: one thread more, SIGUSR2:
+// one fewer), taken between two steps. The run is the same to the bit on
+// any thread count up to the solver's parts (thread_share.hpp), so
+// scripts/compare can give a run a core that another run has left, at any
+// step.
+std::atomic<int> g_thread_requests{0};
+static_assert(std::atomic<int>::is_always_lock_free, "a signal handler may only touch a lock-free atomic");
+extern "C" void on_more_threads(int) { g_thread_requests.fetch_add(1); }
+extern "C" void on_fewer_threads(int) { g_thread_requests.fetch_sub(1); }
+}  // namespace
 
 SolverParams solver_params(const collapse::Case& c, int threads) {
   const collapse::SphParams& s = c.sph;
@@ -153,9 +167,12 @@ class CaseRun {
   RunResult run() {
     start();
     collapse::install_interrupt_handlers();
+    std::signal(SIGUSR1, on_more_threads);
+    std::signal(SIGUSR2, on_fewer_threads);
     collapse::Progress progress("sph " + c_.name, t_max_);
     try {
       while (rc_.next_out <= n_outputs_max_) {
+        if (const int d = g_thread_requests.exchange(0)) take_thread_request(d);
         if (!advance()) break;
         if (opt_.progress) progress.update(solver_.time(), solver_.steps());
         if (at_output_ && output()) break;
@@ -200,6 +217,14 @@ class CaseRun {
     const Energies e = write_row();
     write_frame();
     deposit_complete(e);
+  }
+
+  // The thread count changed by d (signals), within 1 .. the solver's parts.
+  void take_thread_request(int d) {
+    const int before = solver_.threads(), now = solver_.set_threads(before + d);
+    if (now != before)
+      std::cerr << "\nsph: from step " << solver_.steps() << " on " << now << " thread" << (now > 1 ? "s" : "")
+                << " (was " << before << "; the same run to the bit on 1 to " << solver_.sum_parts() << ")\n";
   }
 
   // One step, shortened to land on the next output time. False when the

@@ -33,6 +33,7 @@ Solver::Solver(const SolverParams& p) : p_(p) {
   }
   cutoff_ = support_ + p.skin_over_h * p.h;
   threads_ = std::max(1, p.threads);
+  parts_ = sph::sum_parts(threads_);
   ghosts_.setup(p.base, p.periodic_x, p.Lx, p.periodic_y, p.Ly, p.gravity);
   if (p.wall) {
     const double r_max = p.wall_params.r_i + p.wall_params.speed * p.t_max_expected;
@@ -43,6 +44,11 @@ Solver::Solver(const SolverParams& p) : p_(p) {
 }
 
 Solver::~Solver() = default;
+
+int Solver::set_threads(int threads) {
+  threads_ = std::min(std::max(threads, 1), parts_);
+  return threads_;
+}
 
 void Solver::set_particles(const std::vector<double>& pos, const std::vector<double>& vel,
                            const std::vector<double>& sig) {
@@ -66,7 +72,7 @@ void Solver::set_particles(const std::vector<double>& pos, const std::vector<dou
   need_rebuild_ = true;
 }
 
-// The rates (per thread), the neighbour search's arrays and the pair lists
+// The rates (per part), the neighbour search's arrays and the pair lists
 // for the state's particle count.
 void Solver::size_buffers() {
   const std::size_t n = state_.n;
@@ -75,15 +81,15 @@ void Solver::size_buffers() {
   r.inv_rho.resize(n);
   r.mirror_az.assign(n, 0.0);
   r.wall_an.assign(n, 0.0);
-  r.acc.assign(threads_, std::vector<double>(3 * n));
-  r.drho.assign(threads_, std::vector<double>(n));
-  r.L.assign(threads_, std::vector<double>(9 * n));
-  r.power.assign(threads_, StagePowers());
+  r.acc.assign(parts_, std::vector<double>(3 * n));
+  r.drho.assign(parts_, std::vector<double>(n));
+  r.L.assign(parts_, std::vector<double>(9 * n));
+  r.power.assign(parts_, StagePowers());
   if (p_.artificial_stress > 0) {
     r.asR.assign(6 * n, 0.0);
     r.astens.assign(n, 0);
   }
-  search_.size(n, threads_);
+  search_.size(n, parts_);
 }
 
 // Capacity of the boundary particles' arrays: mirrors (at most 8 per
@@ -111,7 +117,7 @@ void Solver::reserve_extras() {
   x.norm.reserve(3 * cap_w);
   x.wq.reserve(cap_w);
   search_.reserve_extras(cap);
-  rates_.wdrho.assign(threads_, {});
+  rates_.wdrho.assign(parts_, {});
   for (auto& w : rates_.wdrho) w.reserve(cap_w);
 }
 
@@ -224,8 +230,8 @@ void Solver::rebuild() {
   refresh_extras(t_, false, true);
   search_.bin_extras(extras_);
   // ---- pair lists
-  search_.balance_threads(static_cast<long>(state_.n), threads_);
-  search_.build_lists(state_, extras_, cutoff_ * cutoff_, threads_);
+  search_.balance_parts(static_cast<long>(state_.n), parts_);
+  search_.build_lists(state_, extras_, cutoff_ * cutoff_, parts_, threads_);
   state_.ref_pos = state_.pos;
   ref_wall_radius_ = wall_radius();
   need_rebuild_ = false;
@@ -307,7 +313,7 @@ long Solver::interacting_pairs() const {
   const double s2 = support_ * support_;
   long cnt = 0;
   const PairLists& pl = search_.lists();
-  for (int t = 0; t < threads_ && t < static_cast<int>(pl.lists.size()); ++t) {
+  for (int t = 0; t < static_cast<int>(pl.lists.size()); ++t) {
     const std::vector<int>& list = pl.lists[t];
     for (long i = pl.range[t]; i < pl.range[t + 1]; ++i) {
       const int* nb = list.data() + pl.begin[i];

@@ -127,6 +127,13 @@ class Solver {
   // Forces a neighbour rebuild before the next step (after a checkpoint, so
   // that a resumed run follows exactly the same path).
   void request_rebuild() { need_rebuild_ = true; }
+  // The threads of the steps from the next on, clamped to 1 .. sum_parts():
+  // the run is the same to the bit on any of them (thread_share.hpp), so
+  // a run may be given a core that has come free, or give one back.
+  // Returns the count taken.
+  int set_threads(int threads);
+  int threads() const { return threads_; }
+  int sum_parts() const { return parts_; }
 
   // Exact binary state (checkpoints).
   void save(std::ostream& os) const;
@@ -141,8 +148,8 @@ class Solver {
   void size_buffers();    // parts of set_particles()
   void reserve_extras();
   bool check_state();
-  PairContext pair_context() const { return {av_, as_, p_.h, p_.mass, threads_}; }
-  UpdateContext update_context() { return {p_, dp_, wall_, t_, cutoff_ - support_, threads_}; }
+  PairContext pair_context() const { return {av_, as_, p_.h, p_.mass, threads_, parts_}; }
+  UpdateContext update_context() { return {p_, dp_, wall_, t_, cutoff_ - support_, threads_, parts_}; }
 
   SolverParams p_;
   DruckerPragerBui2008 dp_;
@@ -151,7 +158,8 @@ class Solver {
   GhostBaseBui2008 ghosts_;
   DynamicBoundaryCrespo2007 wall_;
   double support_ = 0, cutoff_ = 0;
-  int threads_ = 1;
+  int threads_ = 1;  // the threads of the next step, 1 .. parts_
+  int parts_ = 2;    // the parts the sums are taken in (thread_share.hpp), fixed for the run
 
   double t_ = 0;
   long step_ = 0;

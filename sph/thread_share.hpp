@@ -3,10 +3,22 @@
 // The even split of n items over T threads: thread t takes [b, e) with
 // b = n t / T, e = n (t + 1) / T (contiguous, in order, sizes differing by
 // at most one). Every per-item loop that the threads share without pair
-// work to balance uses it (the stage's per-particle terms and reduction of
-// the wall rows, the integrator, the boundary rows' refresh), so that the
-// split is written once.
+// work to balance uses it (the stage's per-particle terms, the boundary
+// rows' refresh), so that the split is written once.
+//
+// The sums over particles (each material particle's rate rows, the wall
+// particles' density rates, the stage's powers, the integrator's tallies)
+// are taken in a fixed number of parts, not one per thread: each part sums
+// in its own order into its own buffer, and the parts are then added in
+// part order. The threads take whole parts (even_share(parts, T, t)), so
+// the sums, and the run, are the same to the bit on any thread count from
+// 1 to the number of parts, and the thread count may change during a run
+// (Solver::set_threads). The parts are max(kSumParts, the run's starting
+// thread count): a run started on more than kSumParts threads has as many
+// parts (another order of the sums, so other bits, as before).
 #pragma once
+
+#include <algorithm>
 
 namespace sph {
 
@@ -15,5 +27,8 @@ struct ThreadShare {
 };
 
 inline ThreadShare even_share(long n, int T, int t) { return {n * t / T, n * (t + 1) / T}; }
+
+constexpr int kSumParts = 2;
+inline int sum_parts(int threads) { return std::max(kSumParts, threads); }
 
 }  // namespace sph

@@ -241,20 +241,28 @@ else:
 a = float(re.search(r"aspect_ratio = ([0-9.]+)", open(case).read()).group(1))
 if os.environ.get("FAKE_FAIL") == solver + str(a):
     sys.exit(3)
-time.sleep(0.2)
+if solver == "sph":  # as sph does: SIGUSR1 asks for one thread more
+    import signal
+    signal.signal(signal.SIGUSR1, lambda *_: print("SIGUSR1: one thread more", flush=True))
+time.sleep(float(os.environ.get("FAKE_SLEEP_" + solver, "0.2")))
 write_fake_run(out, solver, a, theta=30.0 if solver == "sph" else 24.0)
 print("fake", solver, case, out)
 """
 
 
-def test_runs_missing_outputs_then_reuses_them(tmp_path):
-    set_dir, res = make_set(tmp_path, solvers=(), a_values=(0.55, 2.0))
+def fake_solvers(tmp_path):
+    """tmp_path/build: the case library and the stand-in solvers."""
     bindir = build_without_solvers(tmp_path / "build") / "bin"
     bindir.mkdir()
     for solver, exe in (("sph", "sph"), ("dem", "liggghts-collapse")):
         p = bindir / exe
         p.write_text(FAKE_SOLVER.format(here=HERE, scripts=SCRIPTS, solver=solver))
         p.chmod(0o755)
+
+
+def test_runs_missing_outputs_then_reuses_them(tmp_path):
+    set_dir, res = make_set(tmp_path, solvers=(), a_values=(0.55, 2.0))
+    fake_solvers(tmp_path)
     env = dict(os.environ, COLLAPSE_BUILD_DIR=str(tmp_path / "build"),
                PYTHONDONTWRITEBYTECODE="1", FAKE_FAIL="dem2.0")
     cmd = ["/usr/bin/python3", os.path.join(SCRIPTS, "compare"), str(set_dir), "--results",
@@ -275,6 +283,34 @@ def test_runs_missing_outputs_then_reuses_them(tmp_path):
     assert p.returncode == 0, p.stderr
     assert p.stdout.count("reuse ") == 3
     assert p.stdout.count("start ") == 1 and "start  dem a2.0" in p.stdout
+
+
+def test_a_free_core_goes_to_the_running_sph_run(tmp_path):
+    """A core that a finished run leaves, with no run left to start, is
+    given to the running SPH run (SIGUSR1, once: sph is the same run to the
+    bit on 1 or 2 threads), never to a DEM run; the shortest SPH run starts
+    last. One run a core (--jobs = the cores), so that each starts on one
+    thread whatever the machine."""
+    cores = os.cpu_count() or 1
+    if cores < 2:
+        pytest.skip("one core: no core to give")
+    set_dir, res = make_set(tmp_path, solvers=(), a_values=(0.55, 2.0))
+    fake_solvers(tmp_path)
+    env = dict(os.environ, COLLAPSE_BUILD_DIR=str(tmp_path / "build"), PYTHONDONTWRITEBYTECODE="1",
+               FAKE_SLEEP_sph="2.0", FAKE_SLEEP_dem="0.1")
+    env.pop("OMP_NUM_THREADS", None)
+    cmd = ["/usr/bin/python3", os.path.join(SCRIPTS, "compare"), str(set_dir), "--results",
+           str(res), "--jobs", str(cores)]
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=120)
+    assert p.returncode == 0, p.stderr
+    starts = [line.split(":")[0] for line in p.stdout.splitlines() if line.startswith("start ")]
+    assert len(starts) == 4 and starts[-1].endswith("sph a0.55"), starts   # the shorter SPH run last
+    widened = [line for line in p.stdout.splitlines() if line.startswith("widen ")]
+    assert widened and all(line.startswith("widen  sph ") for line in widened), p.stdout
+    assert all("2 threads" in line for line in widened), widened            # at most 2 for sph
+    for stem in ("a0.55", "a2.0"):
+        log = (res / "logs" / f"sph_{stem}.log").read_text()
+        assert log.count("SIGUSR1") == sum(f"sph {stem}:" in line for line in widened), (stem, log)
 
 
 def test_only_final_deposits_are_judged():

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Tests of the SPH solver (CTest label `sph`).
-foreach(t kernels drucker_prager methods elastic_wave column_rest wall_friction collapse resume divergence signal artificial_stress)
+foreach(t kernels drucker_prager methods elastic_wave column_rest wall_friction collapse resume divergence signal artificial_stress threads)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.cpp)
     continue()
   endif()

@@ -51,7 +51,7 @@ sph::ParticleState state(const std::vector<double>& pos, const std::vector<doubl
   return s;
 }
 
-// Zeroed rates of n particles for T threads.
+// Zeroed rates of n particles in T parts.
 sph::StageRates rates(std::size_t n, int T) {
   sph::StageRates r;
   r.acc.assign(T, std::vector<double>(3 * n, 0.0));
@@ -99,7 +99,7 @@ TEST(PairLoop, PressurePairIsEqualAndOpposite) {
   sph::StageRates r = rates(2, 1);
   const sph::ArtificialViscosityMonaghan1992 av(p.av_alpha, p.av_beta, p.sound_speed, p.h);
   const sph::ArtificialStressGray2001 as;
-  sph::pair_loop(p)({av, as, p.h, p.mass, 1}, s, none, pl, false, r);
+  sph::pair_loop(p)({av, as, p.h, p.mass, 1, 1}, s, none, pl, false, r);
 
   const sph::KernelCubicSpline k(p.h);
   const double grad0 = k.F(p.dx) * (0.0 - p.dx);  // grad_0 W_01, x component
@@ -143,8 +143,8 @@ TEST(PairLoop, PowersOnlyAtTheHalfStepAndNothingElseDiffers) {
   const sph::ArtificialViscosityMonaghan1992 av(p.av_alpha, p.av_beta, p.sound_speed, p.h);
   const sph::ArtificialStressGray2001 as;
   sph::StageRates at_n = rates(3, 1), at_half = rates(3, 1);
-  sph::pair_loop(p)({av, as, p.h, p.mass, 1}, s, none, pl, false, at_n);
-  sph::pair_loop(p)({av, as, p.h, p.mass, 1}, s, none, pl, true, at_half);
+  sph::pair_loop(p)({av, as, p.h, p.mass, 1, 1}, s, none, pl, false, at_n);
+  sph::pair_loop(p)({av, as, p.h, p.mass, 1, 1}, s, none, pl, true, at_half);
   for (std::size_t k = 0; k < at_n.acc[0].size(); ++k) EXPECT_EQ(at_n.acc[0][k], at_half.acc[0][k]) << k;
   for (std::size_t k = 0; k < at_n.drho[0].size(); ++k) EXPECT_EQ(at_n.drho[0][k], at_half.drho[0][k]) << k;
   for (std::size_t k = 0; k < at_n.L[0].size(); ++k) EXPECT_EQ(at_n.L[0][k], at_half.L[0][k]) << k;
@@ -168,7 +168,7 @@ TEST(Integrator, FreeFallIsExactAndTallied) {
   sph::Tallies tl;
   const double dt = 1e-4, skin = 0.1 * p.h;
   const sph::UpdateFn update = sph::predictor_corrector(p);
-  const sph::UpdateContext c{p, dp, no_wall, 0.0, skin, 1};
+  const sph::UpdateContext c{p, dp, no_wall, 0.0, skin, 1, 1};
   const sph::UpdateFlags fp = update(c, s, r, tl, dt, true);
   EXPECT_FALSE(fp.rebuild || fp.diverged);
   EXPECT_DOUBLE_EQ(s.vel_h[2], -0.5 * p.gravity * dt);
@@ -193,7 +193,7 @@ TEST(Integrator, ReportsRebuildDivergenceAndCorrections) {
   sph::DynamicBoundaryCrespo2007 no_wall;
   const double dt = 1e-3, skin = 0.1 * p.h;
   const sph::UpdateFn update = sph::predictor_corrector(p);
-  const sph::UpdateContext c{p, dp, no_wall, 0.0, skin, 1};
+  const sph::UpdateContext c{p, dp, no_wall, 0.0, skin, 1, 1};
   {
     sph::ParticleState s = state({0, 0, 0.5}, std::vector<double>(6, 0.0), p.rho0);
     s.vel_h = {skin / dt, 0, 0};  // moves one skin in the corrector
