@@ -244,7 +244,7 @@ if os.environ.get("FAKE_FAIL") == solver + str(a):
 if solver == "sph":  # as sph does: SIGUSR1 asks for one thread more
     import signal
     signal.signal(signal.SIGUSR1, lambda *_: print("SIGUSR1: one thread more", flush=True))
-time.sleep(float(os.environ.get("FAKE_SLEEP_" + solver, "0.2")))
+time.sleep(float(os.environ.get(f"FAKE_SLEEP_{{solver}}{{a}}", os.environ.get("FAKE_SLEEP_" + solver, "0.2"))))
 write_fake_run(out, solver, a, theta=30.0 if solver == "sph" else 24.0)
 print("fake", solver, case, out)
 """
@@ -288,23 +288,23 @@ def test_runs_missing_outputs_then_reuses_them(tmp_path):
 def test_a_free_core_goes_to_the_running_sph_run(tmp_path):
     """A core that a finished run leaves, with no run left to start, is
     given to the running SPH run (SIGUSR1, once: sph is the same run to the
-    bit on 1 or 2 threads), never to a DEM run; the shortest SPH run starts
-    last. One run a core (--jobs = the cores), so that each starts on one
-    thread whatever the machine."""
+    bit on 1 or 2 threads), never to a DEM run; the DEM runs start first,
+    so that the set ends on SPH runs. One run a core (--jobs = the cores),
+    so that each starts on one thread whatever the machine."""
     cores = os.cpu_count() or 1
     if cores < 2:
         pytest.skip("one core: no core to give")
     set_dir, res = make_set(tmp_path, solvers=(), a_values=(0.55, 2.0))
     fake_solvers(tmp_path)
     env = dict(os.environ, COLLAPSE_BUILD_DIR=str(tmp_path / "build"), PYTHONDONTWRITEBYTECODE="1",
-               FAKE_SLEEP_sph="2.0", FAKE_SLEEP_dem="0.1")
+               FAKE_SLEEP_sph="0.3", FAKE_SLEEP_dem="0.1", **{"FAKE_SLEEP_sph2.0": "2.5"})
     env.pop("OMP_NUM_THREADS", None)
     cmd = ["/usr/bin/python3", os.path.join(SCRIPTS, "compare"), str(set_dir), "--results",
            str(res), "--jobs", str(cores)]
     p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=120)
     assert p.returncode == 0, p.stderr
     starts = [line.split(":")[0] for line in p.stdout.splitlines() if line.startswith("start ")]
-    assert len(starts) == 4 and starts[-1].endswith("sph a0.55"), starts   # the shorter SPH run last
+    assert len(starts) == 4 and all("dem" in x for x in starts[:2]), starts   # the DEM runs first
     widened = [line for line in p.stdout.splitlines() if line.startswith("widen ")]
     assert widened and all(line.startswith("widen  sph ") for line in widened), p.stdout
     assert all("2 threads" in line for line in widened), widened            # at most 2 for sph
