@@ -31,7 +31,9 @@ the round-off is not). Mean, standard deviation over the eight:
 
 (differences relative to the r_i/dx = 10 value of the same realisation;
 each realisation is this test's three cases run with `sph ... --threads T`
-and OMP_NUM_THREADS=T, T = 1 to 4, about 5 min on the two cores.)
+and OMP_NUM_THREADS=T, T = 1 to 4, about 5 min on the two cores. Since
+e9e4f19 the sums are taken in fixed parts, so a run on 1 or 2 threads is
+one realisation; 3 and 4 threads still give others.)
 The runout at its threshold moves by 0.4 % from one realisation to
 another (the outermost crossing of a thin tail), as much as it moves
 between rungs: the old bound, the two finest rungs within 2 %, failed two
