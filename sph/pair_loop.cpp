@@ -130,14 +130,12 @@ struct RatesKernel {
   // < rows_end[u]), in part order, from +0. The others' rows, not cleared,
   // are left out; when every buffer was cleared whole they added +0, which
   // changes no sum here (a sum of the pair terms from +0 is never -0), so
-  // the bits are the same; for the same reason +0 + b is b, so a row one
-  // part wrote is that part's row. The range is cut where the set of parts
-  // that wrote its rows changes, and each piece is summed as whole arrays.
-  // The first part that wrote a row added it into part 0's buffers when no
-  // earlier part writes the row (RateRows): there it is kept; the others'
-  // rows, in their own buffers, are added (a row whose first part kept it
-  // in its own is copied first, but every part's first rows are below its
-  // split only where an earlier part writes them too).
+  // the bits are the same. The first part that wrote a row added it into
+  // part 0's buffers (no earlier part writes it: RateRows), where +0 + b is
+  // b; the later parts' rows, in their own buffers, are added to it. The
+  // range is cut where the set of parts that wrote its rows changes (at
+  // the ranges' and rows_end's bounds, which the splits are among), and
+  // each piece is added as whole arrays.
   static void reduce(const PairLists& pl, int P, std::size_t nw, int t, StageRates& r) {
     thread_local std::vector<long> cuts;
     cuts.assign({pl.range[t], pl.range[t + 1]});
@@ -147,26 +145,21 @@ struct RatesKernel {
     std::sort(cuts.begin(), cuts.end());
     for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
       const long b = cuts[k], e = cuts[k + 1];
-      if (b == e) continue;
-      bool first = true;  // no part's rows in part 0's buffer yet
+      bool first = true;
       for (int u = 0; u < P; ++u) {
         if (b < pl.range[u] || b >= pl.rows_end[u]) continue;  // (the same for every row of [b, e))
-        if (u == 0 || b >= pl.split[u]) {
-          first = false;  // already there (part u added these rows into part 0's buffers)
+        if (first) {
+          first = false;  // already in part 0's buffers
           continue;
         }
-        const auto sum = [first, b, e](std::vector<double>& to, const std::vector<double>& from, int comps) {
+        const auto add = [b, e](std::vector<double>& to, const std::vector<double>& from, int comps) {
           double* dst = to.data() + comps * b;
           const double* src = from.data() + comps * b;
-          const long n = comps * (e - b);
-          if (first) std::copy(src, src + n, dst);
-          else
-            for (long q = 0; q < n; ++q) dst[q] += src[q];
+          for (long q = 0; q < comps * (e - b); ++q) dst[q] += src[q];
         };
-        sum(r.acc[0], r.acc[u], 3);
-        sum(r.drho[0], r.drho[u], 1);
-        sum(r.L[0], r.L[u], 9);
-        first = false;
+        add(r.acc[0], r.acc[u], 3);
+        add(r.drho[0], r.drho[u], 1);
+        add(r.L[0], r.L[u], 9);
       }
     }
     if constexpr (Wall) {
