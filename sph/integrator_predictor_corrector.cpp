@@ -313,14 +313,13 @@ struct PredictorCorrector {
 #pragma omp parallel num_threads(T)
     {
       const int t = omp_get_thread_num();
-      const ThreadShare parts = even_share(P, T, t);
-      for (long u = parts.b; u < parts.e; ++u) {
-        const ThreadShare share = even_share(static_cast<long>(s.n), P, static_cast<int>(u));
+      for_each_part_of_thread(P, T, t, [&](int u) {
+        const ThreadShare share = even_share(static_cast<long>(s.n), P, u);
         StepTallies tl;
         if (predictor) update_range<true>(k, c.dp, s, r, share.b, share.e, dt, tl);
         else update_range<false>(k, c.dp, s, r, share.b, share.e, dt, tl);
         part[u] = tl;
-      }
+      });
     }
     if (c.p.wall) c.wall.integrate_density(r.wdrho[0].data(), dt, predictor);
     if (!predictor) return finish(c, part, dt, all);

@@ -143,8 +143,7 @@ void CellLinkedSearch::build_lists(const ParticleState& s, const ExtraParticles&
                                    int threads) {
 #pragma omp parallel num_threads(threads)
   {
-    const ThreadShare mine = even_share(parts, threads, omp_get_thread_num());
-    for (int t = static_cast<int>(mine.b); t < static_cast<int>(mine.e); ++t) {
+    for_each_part_of_thread(parts, threads, omp_get_thread_num(), [&](int t) {
       std::vector<int>& list = pl_.lists[t];
       list.clear();
       thread_local std::vector<int> walls;
@@ -201,7 +200,7 @@ void CellLinkedSearch::build_lists(const ParticleState& s, const ExtraParticles&
         list.insert(list.end(), walls.begin(), walls.end());
       }
       pl_.rows_end[t] = rows_end;
-    }
+    });
   }
   for (int t = 0; t < parts; ++t) pl_.split[t] = t == 0 ? 0 : std::max(pl_.split[t - 1], pl_.rows_end[t - 1]);
 }

@@ -71,7 +71,7 @@ struct RatesKernel {
   // where they add them (RateRows: its buffers below pl.split[t], part 0's
   // from there on), and its wall rows.
   static void zero(const PairLists& pl, std::size_t nw, int t, StageRates& r) {
-    const long lo = pl.range[t], hi = pl.rows_end[t], split = t == 0 ? 0 : pl.split[t];
+    const long lo = pl.range[t], hi = pl.rows_end[t], split = pl.split[t];
     const auto clear = [&r](int u, long b, long e) {
       if (b >= e) return;
       std::fill(r.acc[u].begin() + 3 * b, r.acc[u].begin() + 3 * e, 0.0);
@@ -97,7 +97,7 @@ struct RatesKernel {
     const ArtificialViscosityMonaghan1992 av = c.av;
     const ArtificialStressGray2001& as = c.as;
     const RateRows rows{r.acc[t].data(), r.drho[t].data(), r.L[t].data(), r.acc[0].data(), r.drho[0].data(),
-                        r.L[0].data(), t == 0 ? 0 : pl.split[t]};
+                        r.L[0].data(), pl.split[t]};
     double* wdrho = Wall ? r.wdrho[t].data() : nullptr;
     const int* list = pl.lists[t].data();
     StagePowers pw;
@@ -180,17 +180,15 @@ struct RatesKernel {
     {
       const int t = omp_get_thread_num();
       const ThreadShare share = even_share(static_cast<long>(s.n), T, t);
-      const ThreadShare parts = even_share(P, T, t);  // the thread's parts
       prepare(c, s, half, share.b, share.e, r);
-      for (long u = parts.b; u < parts.e; ++u) zero(pl, x.nw, static_cast<int>(u), r);
+      for_each_part_of_thread(P, T, t, [&](int u) { zero(pl, x.nw, u, r); });
 #pragma omp barrier
-      for (long u = parts.b; u < parts.e; ++u) {
-        if (half) pairs<true>(c, pl, v, kern, static_cast<int>(u), r);
-        else pairs<false>(c, pl, v, kern, static_cast<int>(u), r);
-      }
+      for_each_part_of_thread(P, T, t, [&](int u) {
+        if (half) pairs<true>(c, pl, v, kern, u, r);
+        else pairs<false>(c, pl, v, kern, u, r);
+      });
 #pragma omp barrier
-      if (P > 1)
-        for (long u = parts.b; u < parts.e; ++u) reduce(pl, P, x.nw, static_cast<int>(u), r);
+      if (P > 1) for_each_part_of_thread(P, T, t, [&](int u) { reduce(pl, P, x.nw, u, r); });
     }
     StagePowers sum;
     for (int u = 0; u < P; ++u) {

@@ -31,4 +31,11 @@ inline ThreadShare even_share(long n, int T, int t) { return {n * t / T, n * (t 
 constexpr int kSumParts = 2;
 inline int sum_parts(int threads) { return std::max(kSumParts, threads); }
 
+// f(u) for each part u that thread t of T takes, in part order.
+template <class F>
+inline void for_each_part_of_thread(int parts, int T, int t, F&& f) {
+  const ThreadShare mine = even_share(parts, T, t);
+  for (long u = mine.b; u < mine.e; ++u) f(static_cast<int>(u));
+}
+
 }  // namespace sph

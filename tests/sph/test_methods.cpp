@@ -96,6 +96,7 @@ TEST(PairLoop, PressurePairIsEqualAndOpposite) {
   pl.n_wall = {0, 0};
   pl.range = {0, 2};
   pl.rows_end = {2};  // the rows its pairs write: both particles
+  pl.split = {0};
   sph::StageRates r = rates(2, 1);
   const sph::ArtificialViscosityMonaghan1992 av(p.av_alpha, p.av_beta, p.sound_speed, p.h);
   const sph::ArtificialStressGray2001 as;
@@ -140,6 +141,7 @@ TEST(PairLoop, PowersOnlyAtTheHalfStepAndNothingElseDiffers) {
   pl.n_wall = {0, 0, 0};
   pl.range = {0, 3};
   pl.rows_end = {3};
+  pl.split = {0};
   const sph::ArtificialViscosityMonaghan1992 av(p.av_alpha, p.av_beta, p.sound_speed, p.h);
   const sph::ArtificialStressGray2001 as;
   sph::StageRates at_n = rates(3, 1), at_half = rates(3, 1);
