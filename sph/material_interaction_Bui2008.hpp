@@ -25,6 +25,7 @@
 
 #include "sph/artificial_stress_Gray2001.hpp"
 #include "sph/artificial_viscosity_Monaghan1992.hpp"
+#include "sph/pair_record.hpp"
 
 namespace sph {
 
@@ -40,6 +41,7 @@ struct StageView {
   const double *wq = nullptr, *wn = nullptr;
   const double *asR = nullptr, *easR = nullptr;
   const uint8_t *astens = nullptr, *eastens = nullptr;
+  const double* rec = nullptr;   // the material's records (pair_record.hpp)
   long nm = 0;         // number of mirrors (the first wall particle's extra index)
   double m = 0;        // particle mass
   double supp2 = 0;    // squared kernel support
@@ -180,7 +182,8 @@ constexpr int kPairBlock = 64, kPairLanes = 8;
 // buffers or part 0's). The list is taken in blocks of kPairBlock neighbours,
 // each in three passes:
 //   1. the neighbours within the support, in list order (branch-free: a
-//      quarter of the listed pairs are in the skin, at random);
+//      quarter of the listed pairs are in the skin, at random); 1b. their
+//      records (pair_record.hpp) transposed into columns;
 //   2. the pair terms of those neighbours, vectorised across them (`omp
 //      simd`, kPairLanes lanes; i's sums are lane sums, added to ri once per
 //      block, so they are summed in another order than pair by pair: the
@@ -192,7 +195,9 @@ constexpr int kPairBlock = 64, kPairLanes = 8;
 // Measured on the paper a = 2.0 column (one thread, 2026-12-21): 7 % fewer
 // seconds a step than the scalar loop; gathers (-mtune-ctrl=use_gather)
 // were 7 % slower than the compiler's element-wise loads, and copying j's
-// data into columns in pass 1 was 14 % slower.
+// data into columns in pass 1 element by element was 14 % slower; copied
+// as whole records and transposed in registers (pass 1b), 12 % faster
+// (pair_record.hpp).
 // The artificial stress, where there is tension (rare in a granular
 // column), is added in pass 3: the force is linear in the stress sum S, so
 // its part m (f^n (R_i + R_j)) g is added to the force of pass 2.
@@ -205,10 +210,6 @@ template <class Kern, bool AV, bool AS, bool Powers>
   // array bases as locals (the vectoriser does not take them through the
   // by-value view)
   const double* const P = s.P;
-  const double* const V = s.V;
-  const double* const R = s.R;
-  const double* const sr2 = s.sr2;
-  const double* const inv_rho = s.inv_rho;
   const double supp2 = s.supp2;
   int jj[kPairBlock + kPairLanes];
   double bf[3][kPairBlock + kPairLanes], bu[3][kPairBlock + kPairLanes], bg[3][kPairBlock + kPairLanes];
@@ -222,24 +223,28 @@ template <class Kern, bool AV, bool AS, bool Powers>
     // scalar remainder loop); pass 3 takes the n real ones
     const int n_padded = (n + kPairLanes - 1) / kPairLanes * kPairLanes;
     for (int k = n; k < n_padded; ++k) jj[k] = static_cast<int>(i);
+    // 1b. their records as columns (pair_record.hpp)
+    using MR = MaterialRecord;
+    constexpr int kCol = kPairBlock + kPairLanes;
+    alignas(64) double col[MR::used][kCol];
+    gather_columns<MR::used>(s.rec, jj, 0, n_padded, &col[0][0], kCol);
     // 2. the pair terms (the operations of PairGeometry, stress_force and
-    // add_velocity_gradient, in their order; j's stress as sr2[6 j + c],
-    // not through a pointer to its row, which the vectoriser cannot load)
+    // add_velocity_gradient, in their order)
     double a0 = 0, a1 = 0, a2 = 0, dr = 0, pav = 0;
 #pragma omp simd simdlen(kPairLanes) reduction(+ : a0, a1, a2, dr, pav)
     for (int k = 0; k < n_padded; ++k) {
-      const int j = jj[k];
-      const double d0 = pi.x[0] - P[3 * j], d1 = pi.x[1] - P[3 * j + 1], d2 = pi.x[2] - P[3 * j + 2];
+      const double d0 = pi.x[0] - col[MR::x][k], d1 = pi.x[1] - col[MR::x + 1][k], d2 = pi.x[2] - col[MR::x + 2][k];
       const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
       const double r = std::sqrt(r2);
       const double F = kern.F(r);
       const double g0 = F * d0, g1 = F * d1, g2 = F * d2;
-      const double u0 = pi.v[0] - V[3 * j], u1 = pi.v[1] - V[3 * j + 1], u2 = pi.v[2] - V[3 * j + 2];
+      const double u0 = pi.v[0] - col[MR::v][k], u1 = pi.v[1] - col[MR::v + 1][k], u2 = pi.v[2] - col[MR::v + 2][k];
       const double ug = u0 * g0 + u1 * g1 + u2 * g2;
-      double S0 = pi.T[0] + sr2[6 * j], S1 = pi.T[1] + sr2[6 * j + 1], S2 = pi.T[2] + sr2[6 * j + 2];
-      const double S3 = pi.T[3] + sr2[6 * j + 3], S4 = pi.T[4] + sr2[6 * j + 4], S5 = pi.T[5] + sr2[6 * j + 5];
+      double S0 = pi.T[0] + col[MR::sr2][k], S1 = pi.T[1] + col[MR::sr2 + 1][k], S2 = pi.T[2] + col[MR::sr2 + 2][k];
+      const double S3 = pi.T[3] + col[MR::sr2 + 3][k], S4 = pi.T[4] + col[MR::sr2 + 4][k],
+                   S5 = pi.T[5] + col[MR::sr2 + 5][k];
       if constexpr (AV) {
-        const double Pi = av.Pi(u0 * d0 + u1 * d1 + u2 * d2, r2, pi.rho, R[j]);
+        const double Pi = av.Pi(u0 * d0 + u1 * d1 + u2 * d2, r2, pi.rho, col[MR::rho][k]);
         S0 -= Pi;
         S1 -= Pi;
         S2 -= Pi;
@@ -252,7 +257,7 @@ template <class Kern, bool AV, bool AS, bool Powers>
       a1 += f1;
       a2 += f2;
       dr += m * ug;
-      bc[k] = m * inv_rho[j];
+      bc[k] = m * col[MR::inv_rho][k];
       bf[0][k] = f0; bf[1][k] = f1; bf[2][k] = f2;
       bu[0][k] = u0; bu[1][k] = u1; bu[2][k] = u2;
       bg[0][k] = g0; bg[1][k] = g1; bg[2][k] = g2;

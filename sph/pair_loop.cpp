@@ -35,6 +35,7 @@ struct RatesKernel {
     v.R = s.density(half).data();
     v.sr2 = r.sr2.data();
     v.inv_rho = r.inv_rho.data();
+    v.rec = r.rec.data();
     v.ep = x.pos.data();
     v.ev = x.vel.data();
     v.erho = x.rho.data();
@@ -54,15 +55,19 @@ struct RatesKernel {
   }
 
   // The stage's per-particle terms of the thread's even share [b, e): 1/rho,
-  // sigma/rho^2, the artificial stress R.
+  // sigma/rho^2, the artificial stress R, and the pair records
+  // (pair_record.hpp).
   static void prepare(const PairContext& c, const ParticleState& s, bool half, long b, long e, StageRates& r) {
     const double* R = s.density(half).data();
     const double* S = s.stress(half).data();
+    const double* X = s.x(half).data();
+    const double* U = s.v(half).data();
     for (long i = b; i < e; ++i) {
       const double ir = 1.0 / R[i];
       r.inv_rho[i] = ir;
       const double ir2 = ir * ir;
       for (int k = 0; k < 6; ++k) r.sr2[6 * i + k] = S[6 * i + k] * ir2;
+      MaterialRecord::write(r.rec.data() + kRecord * i, X + 3 * i, R[i], U + 3 * i, ir, &r.sr2[6 * i]);
       if constexpr (AS) r.astens[i] = c.as.tensor(S + 6 * i, R[i], &r.asR[6 * i]);
     }
   }

@@ -20,6 +20,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "sph/pair_record.hpp"
+
 #include "sph/material_interaction_Bui2008.hpp"
 
 namespace sph {
@@ -62,6 +64,7 @@ struct ParticleState {
 struct StageRates {
   std::vector<std::vector<double>> acc, drho, L, wdrho;
   std::vector<double> sr2, inv_rho, mirror_az, wall_an;
+  RecordVector rec;  // the material's pair records (pair_record.hpp)
   std::vector<double> asR;
   std::vector<uint8_t> astens;
   std::vector<StagePowers> power;

@@ -79,6 +79,7 @@ void Solver::size_buffers() {
   StageRates& r = rates_;
   r.sr2.resize(6 * n);
   r.inv_rho.resize(n);
+  r.rec.assign(kRecord * n, 0.0);
   r.mirror_az.assign(n, 0.0);
   r.wall_an.assign(n, 0.0);
   r.acc.assign(parts_, std::vector<double>(3 * n));

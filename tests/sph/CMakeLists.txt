@@ -15,3 +15,6 @@ foreach(t kernels drucker_prager methods elastic_wave column_rest wall_friction 
   set_tests_properties(sph.${t} PROPERTIES LABELS sph TIMEOUT 300
     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 endforeach()
+# The records' transpose (sph/pair_record.hpp) tested on the path the solver
+# takes: compiled as sph_core is.
+target_compile_options(test_sph_methods PRIVATE -march=native)

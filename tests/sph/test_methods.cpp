@@ -12,6 +12,7 @@
 #include "sph/kernel_cubic_spline.hpp"
 #include "sph/material_interaction_Bui2008.hpp"
 #include "sph/pair_loop.hpp"
+#include "sph/pair_record.hpp"
 
 namespace {
 
@@ -60,6 +61,7 @@ sph::StageRates rates(std::size_t n, int T) {
   r.wdrho.assign(T, {});
   r.sr2.resize(6 * n);
   r.inv_rho.resize(n);
+  r.rec.assign(sph::kRecord * n, 0.0);
   r.mirror_az.assign(n, 0.0);
   r.wall_an.assign(n, 0.0);
   r.power.assign(T, sph::StagePowers());
@@ -78,6 +80,35 @@ TEST(PairTerms, VelocityGradientRowIsElementWise) {
   sph::add_velocity_gradient_row(b, c, u, g);
   for (int k = 0; k < 9; ++k) EXPECT_EQ(a[k], b[k]) << "entry " << k;
   EXPECT_NE(a[5], 0.1 * 6 - 0.37);  // and it did subtract something
+}
+
+// The records' transpose into columns (pair_record.hpp, the AVX-512 path
+// when the build has it, as the solver's) gives every column's values in
+// lane order: records with distinct values, neighbours repeated and out of
+// order (as the padding lanes repeat i), from an offset base, and C below,
+// at and above one 8-wide half of the record.
+template <int C>
+static void check_gather_columns() {
+  const int nrec = 37, n = 24, base = 5, stride = 32;
+  sph::RecordVector rec(sph::kRecord * nrec);
+  for (std::size_t q = 0; q < rec.size(); ++q) rec[q] = 1.0 + 0.001 * static_cast<double>(q);
+  int jj[n];
+  for (int k = 0; k < n; ++k) jj[k] = base + (7 * k + 3) % nrec % (nrec - base);
+  jj[n - 1] = jj[n - 2] = jj[0];
+  alignas(64) double out[sph::kRecord * stride];
+  for (double& o : out) o = -1.0;
+  sph::gather_columns<C>(rec.data(), jj, base, n, out, stride);
+  for (int c = 0; c < sph::kRecord; ++c)
+    for (int k = 0; k < stride; ++k) {
+      const double expected = (c < C && k < n) ? rec[sph::kRecord * (jj[k] - base) + c] : -1.0;
+      EXPECT_EQ(out[c * stride + k], expected) << "C " << C << " column " << c << " lane " << k;
+    }
+}
+TEST(PairTerms, RecordsTransposeIntoColumns) {
+  check_gather_columns<sph::MaterialRecord::used>();
+  check_gather_columns<5>();
+  check_gather_columns<8>();
+  check_gather_columns<sph::kRecord>();
 }
 
 // Two particles under isotropic pressure P, a distance dx apart on x, at
