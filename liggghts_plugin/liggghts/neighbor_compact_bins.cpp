@@ -11,7 +11,9 @@
 
 #include "atom.h"
 #include "error.h"
+#include "fix.h"
 #include "fix_contact_history.h"
+#include "modify.h"
 #include "my_page.h"
 #include "neigh_list.h"
 
@@ -41,6 +43,14 @@ bool NeighborCompactBins::mode_from_environment(Mode& mode, std::string& error) 
   return true;
 }
 
+// Whether a fix reads the engine's bins after a build: LIGGGHTS' mesh
+// walls' neighbour lists (fix neighlist/mesh) do, in their pre_force.
+bool NeighborCompactBins::engine_bins_read() const {
+  for (int f = 0; f < modify->nfix; ++f)
+    if (std::strcmp(modify->fix[f]->style, "neighlist/mesh") == 0) return true;
+  return false;
+}
+
 void NeighborCompactBins::choose_build(int index, NeighRequest* rq) {
   Neighbor::choose_build(index, rq);
   if (mode_ == Mode::engine) return;
@@ -68,7 +78,10 @@ void NeighborCompactBins::granular_bin_no_newton_compact(NeighList* list) {
 // distance factor, plus the skin); a kept j within the radius sum has its
 // flag and history from i's partners when it is one of them, else zeros.
 void NeighborCompactBins::build_compact(NeighList* list) {
-  bin_atoms();  // the engine's bins: the order within a bin is theirs
+  // the engine's bins are filled only for a reader of its own (a mesh
+  // wall's neighbour list reads them after the build); this build bins the
+  // atoms itself, in the same order (step 3)
+  if (engine_bins_read()) bin_atoms();
 
   double** const x = atom->x;
   const double* const radius = atom->radius;
@@ -93,19 +106,22 @@ void NeighborCompactBins::build_compact(NeighList* list) {
     return;
   }
 
-  // 1. the box of bins that holds every atom (coord2bin is monotone in
-  // each coordinate), padded by the stencil's extent on each side
-  double lo[3] = {x[0][0], x[0][1], x[0][2]}, hi[3] = {lo[0], lo[1], lo[2]};
-  for (int i = 1; i < nall; ++i)
-    for (int c = 0; c < 3; ++c) {
-      lo[c] = std::min(lo[c], x[i][c]);
-      hi[c] = std::max(hi[c], x[i][c]);
+  // 1. each atom's bin (the engine's coord2bin, as its bin_atoms takes
+  // it) and the box of bins that holds them all, padded by the stencil's
+  // extent on each side; an atom outside the engine's bins: its build
+  atom_bin_.resize(3 * static_cast<std::size_t>(nall));
+  int bxlo = mbinx, bylo = mbiny, bzlo = mbinz, bxhi = -1, byhi = -1, bzhi = -1;
+  for (int i = 0; i < nall; ++i) {
+    int ex, ey, ez;
+    coord2bin(x[i], ex, ey, ez);
+    if (ex < 0 || ex >= mbinx || ey < 0 || ey >= mbiny || ez < 0 || ez >= mbinz) {
+      granular_bin_no_newton(list);
+      return;
     }
-  int bxlo, bylo, bzlo, bxhi, byhi, bzhi;
-  coord2bin(lo, bxlo, bylo, bzlo);
-  coord2bin(hi, bxhi, byhi, bzhi);
-  bxlo = std::max(bxlo, 0), bylo = std::max(bylo, 0), bzlo = std::max(bzlo, 0);
-  bxhi = std::min(bxhi, mbinx - 1), byhi = std::min(byhi, mbiny - 1), bzhi = std::min(bzhi, mbinz - 1);
+    atom_bin_[3 * i] = ex, atom_bin_[3 * i + 1] = ey, atom_bin_[3 * i + 2] = ez;
+    bxlo = std::min(bxlo, ex), bylo = std::min(bylo, ey), bzlo = std::min(bzlo, ez);
+    bxhi = std::max(bxhi, ex), byhi = std::max(byhi, ey), bzhi = std::max(bzhi, ez);
+  }
   const int nx = bxhi - bxlo + 1 + 2 * sx, ny = byhi - bylo + 1 + 2 * sy, nz = bzhi - bzlo + 1 + 2 * sz;
   const long nbins = static_cast<long>(nx) * ny * nz;
 
@@ -137,34 +153,28 @@ void NeighborCompactBins::build_compact(NeighList* list) {
     }
   }
 
-  // 3. the atoms copied bin by bin from the engine's linked lists
-  start_.resize(nbins + 1);  // every entry written below
+  // 3. the atoms bin by bin, in increasing index within a bin: the order
+  // of the engine's linked lists (its bin_atoms inserts from the last atom
+  // to the first at each list's head), by a counting sort over the box
+  start_.assign(nbins + 1, 0);
   index_.resize(nall);
   cx_.resize(nall), cy_.resize(nall), cz_.resize(nall), crad_.resize(nall);
   bin_of_.resize(nall);
-  int n_copied = 0;
-  long b = 0;
-  for (int kz = 0; kz < nz; ++kz)
-    for (int ky = 0; ky < ny; ++ky)
-      for (int kx = 0; kx < nx; ++kx, ++b) {
-        start_[b] = n_copied;
-        const int ex = bxlo - sx + kx, ey = bylo - sy + ky, ez = bzlo - sz + kz;
-        if (ex < bxlo || ex > bxhi || ey < bylo || ey > byhi || ez < bzlo || ez > bzhi) continue;
-        for (int j = binhead[(ez * mbiny + ey) * mbinx + ex]; j >= 0; j = bins[j]) {
-          if (n_copied == nall) break;  // (cannot happen; checked below)
-          index_[n_copied] = j;
-          cx_[n_copied] = x[j][0];
-          cy_[n_copied] = x[j][1];
-          cz_[n_copied] = x[j][2];
-          crad_[n_copied] = radius[j];
-          bin_of_[j] = static_cast<int>(b);
-          ++n_copied;
-        }
-      }
-  start_[nbins] = n_copied;
-  if (n_copied != nall) {  // an atom outside the box of bins: the engine's
-    granular_bin_no_newton(list);
-    return;
+  for (int i = 0; i < nall; ++i) {
+    const long b = (static_cast<long>(atom_bin_[3 * i + 2] - bzlo + sz) * ny + (atom_bin_[3 * i + 1] - bylo + sy)) * nx +
+                   (atom_bin_[3 * i] - bxlo + sx);
+    bin_of_[i] = static_cast<int>(b);
+    ++start_[b + 1];
+  }
+  for (long b = 0; b < nbins; ++b) start_[b + 1] += start_[b];
+  next_.assign(start_.begin(), start_.end() - 1);
+  for (int i = 0; i < nall; ++i) {
+    const int q = next_[bin_of_[i]]++;
+    index_[q] = i;
+    cx_[q] = x[i][0];
+    cy_[q] = x[i][1];
+    cz_[q] = x[i][2];
+    crad_[q] = radius[i];
   }
 
   // 4. each owned atom's neighbours

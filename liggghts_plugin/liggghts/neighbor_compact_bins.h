@@ -14,9 +14,13 @@
 // the neighbour cutoff) that build was 0.52 ms a collapse step, 14 % of it
 // (docs/results/speed.md, "The neighbour build over compact bins").
 //
-// What. After the engine has binned the atoms (bin_atoms, kept: its bins
-// are the engine's), the atoms are copied bin by bin, in the order of the
-// engine's linked lists, into arrays over the box of bins that holds them:
+// What. The atoms are put in the engine's bins (its coord2bin), bin by bin
+// in the order of the engine's linked lists (increasing index within a bin,
+// as its bin_atoms leaves them), into arrays over the box of bins that
+// holds them, by a counting sort over that box only: the engine's
+// bin_atoms, which resets every bin of the domain (4.2 M on the paper
+// columns' box) at every build, runs only when a mesh wall's neighbour list
+// will read its bins. The arrays hold
 // the atoms' indices, positions and radii one after the other. The stencil's
 // bins that follow each other along x are then one contiguous range of
 // those arrays, so a grain's candidates are 9 ranges, walked in the
@@ -58,6 +62,7 @@ class NeighborCompactBins : public Neighbor {
   void granular_bin_no_newton_compact(NeighList* list);
   void build_compact(NeighList* list);
   void check_against_engine(NeighList* list);
+  bool engine_bins_read() const;
 
   Mode mode_;
   bigint builds_compact_ = 0, builds_checked_ = 0;
@@ -67,8 +72,9 @@ class NeighborCompactBins : public Neighbor {
   // the atoms, bin after bin, in the engine's order within a bin
   std::vector<int> index_;
   std::vector<double> cx_, cy_, cz_, crad_;
-  // each atom's compact bin
-  std::vector<int> bin_of_;
+  // each atom's compact bin; its engine bin (x, y, z); the next free place
+  // of each compact bin while the atoms are placed
+  std::vector<int> bin_of_, atom_bin_, next_;
   // one grain's accepted candidates: index, touching (history taken)
   std::vector<int> accepted_, touching_;
 };
