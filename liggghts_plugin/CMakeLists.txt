@@ -26,6 +26,7 @@ endif()
 add_library(collapse_liggghts_styles STATIC
   liggghts/pair_gran_lsd.cpp
   liggghts/neighbor_compact_bins.cpp
+  liggghts/fix_contact_history_branch_free.cpp
   engine/fix_rotational_resistance.cpp
   engine/fix_wall_expanding_cylinder.cpp
   engine/fix_energy_budget.cpp

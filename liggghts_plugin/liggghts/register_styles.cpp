@@ -4,6 +4,7 @@
 #include <map>
 #include <string>
 
+#include "fix_contact_history_branch_free.h"
 #include "fix_energy_budget.h"
 #include "fix_nve_sphere_lanes.h"
 #include "fix_weight_lanes.h"
@@ -68,6 +69,10 @@ void register_liggghts_styles(LAMMPS_NS::LAMMPS* lmp) {
   fixes["energy/budget"] = &fix_creator<LAMMPS_NS::FixEnergyBudget>;
   fixes["nve/sphere/lanes"] = &fix_creator<LAMMPS_NS::FixNVESphereLanes>;
   fixes["weight/lanes"] = &fix_creator<LAMMPS_NS::FixWeightLanes>;
+  // the engine's contact-history fix, which the granular pair styles with
+  // history create by this name, with a branch-free pre_exchange (the same
+  // partner lists and histories: fix_contact_history_branch_free.h)
+  fixes["contacthistory"] = &fix_creator<LAMMPS_NS::FixContactHistoryBranchFree>;
 }
 
 void register_styles(LAMMPS_NS::LAMMPS* lmp) { register_liggghts_styles(lmp); }
