@@ -15,13 +15,13 @@
 // (docs/results/speed.md, "The neighbour build over compact bins").
 //
 // What. The atoms are put in the engine's bins (its coord2bin), bin by bin
-// in the order of the engine's linked lists (increasing index within a bin,
-// as its bin_atoms leaves them), into arrays over the box of bins that
-// holds them, by a counting sort over that box only: the engine's
-// bin_atoms, which resets every bin of the domain (4.2 M on the paper
-// columns' box) at every build, runs only when a mesh wall's neighbour list
-// will read its bins. The arrays hold
-// the atoms' indices, positions and radii one after the other. The stencil's
+// in the order of the engine's linked lists (increasing index within a
+// bin, as its bin_atoms leaves them), into arrays over the box of bins
+// that holds them, by a counting sort over that box only (the engine's
+// bin_atoms, which resets every bin of the domain, 4.2 M on the paper
+// columns' box, at every build, runs only when a mesh wall's neighbour
+// list will read its bins): the atoms' indices, positions and radii one
+// after the other. The stencil's
 // bins that follow each other along x are then one contiguous range of
 // those arrays, so a grain's candidates are 9 ranges, walked in the
 // stencil's order and the lists' order (the engine's order), each tested
