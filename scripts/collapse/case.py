@@ -31,7 +31,7 @@ import os
 import tomllib
 from pathlib import Path
 
-__all__ = ["CaseError", "load_case", "load_schema", "schema_markdown", "case_toml", "SCHEMA_PATH", "estimated_run_seconds",
+__all__ = ["CaseError", "load_case", "load_schema", "schema_markdown", "case_toml", "SCHEMA_PATH", "estimated_run_seconds", "estimated_end_time",
            "build_dir"]
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -222,9 +222,35 @@ def case_toml(resolved: dict, overrides: dict | None = None) -> str:
 _SECONDS_PER_PARTICLE_STEP = {"dem": 2.5e-7, "lammps": 2.5e-7, "sph": 2.5e-6}
 
 
+def estimated_end_time(resolved: dict) -> float:
+    """When a run is expected to end (s): t_max, or, for a run that ends when
+    the deposit has settled behind an expanding cylinder, about when the
+    cylinder has passed the runout of the geometric deposit at the grains'
+    friction angle (collapse.metrics.geometric_deposit, atan dem.mu; the
+    wall at its constant speed) plus the settle window, if that is sooner.
+    Measured on the paper set (2026-12-24, the SPH runs): a = 0.55 / 1.0 /
+    2.0 end at about 0.95 / 1.3 / 1.31 s against 1.04 / 1.24 / 1.35 s by
+    this estimate and t_max 2.95 / 2.2 / 1.55 s."""
+    from collapse.metrics import geometric_deposit
+    run, wall, geo = resolved["run"], resolved["wall"], resolved["geometry"]
+    t_max = float(run["t_max"])
+    speed = float(wall.get("speed") or 0.0)
+    if run.get("end") != "settled" or wall.get("kind") != "expanding_cylinder" or not speed > 0:
+        return t_max
+    theta = math.degrees(math.atan(float(resolved["derived"]["dem"]["mu"])))
+    r_f = geometric_deposit(float(geo["aspect_ratio"]), theta)["r_f"]  # in r_i
+    t_end = max(0.0, r_f - 1.0) * float(geo["r_i"]) / speed
+    t_end += float(run.get("settle_window", 0.0)) + float(run.get("settle_min_time", 0.0))
+    return min(t_max, t_end)
+
+
 def estimated_run_seconds(resolved: dict, solver: str) -> float:
-    """A rough single-core run time to t_max: particles x steps x the cost
-    of a particle-step. A scheduler that starts the longest runs first keeps
-    the last core from running alone at the end."""
+    """A rough single-core run time: particles x steps to the expected end
+    (estimated_end_time) x the cost of a particle-step. A scheduler that
+    starts the longest runs first keeps the last core from running alone at
+    the end. (Counted to t_max, the paper set's a = 0.55 runs, which settle
+    at a third of it, were ranked above the a = 1.0 ones, which take half
+    as long again.)"""
     d = resolved["derived"]["sph" if solver == "sph" else "dem"]
-    return d["n_particles"] * d["steps_to_t_max"] * _SECONDS_PER_PARTICLE_STEP.get(solver, 1e-7)
+    steps = d["steps_to_t_max"] * estimated_end_time(resolved) / float(resolved["run"]["t_max"])
+    return d["n_particles"] * steps * _SECONDS_PER_PARTICLE_STEP.get(solver, 1e-7)

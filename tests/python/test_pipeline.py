@@ -289,8 +289,9 @@ def test_a_free_core_goes_to_the_running_sph_run(tmp_path):
     """A core that a finished run leaves, with no run left to start, is
     given to the running SPH run (SIGUSR1, once: sph is the same run to the
     bit on 1 or 2 threads), never to a DEM run; the DEM runs start first,
-    so that the set ends on SPH runs. One run a core (--jobs = the cores),
-    so that each starts on one thread whatever the machine."""
+    but the longest SPH run at once (compare's start_order), so that the
+    set ends on SPH runs. One run a core (--jobs = the cores), so that each
+    starts on one thread whatever the machine."""
     cores = os.cpu_count() or 1
     if cores < 2:
         pytest.skip("one core: no core to give")
@@ -304,13 +305,63 @@ def test_a_free_core_goes_to_the_running_sph_run(tmp_path):
     p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=120)
     assert p.returncode == 0, p.stderr
     starts = [line.split(":")[0] for line in p.stdout.splitlines() if line.startswith("start ")]
-    assert len(starts) == 4 and all("dem" in x for x in starts[:2]), starts   # the DEM runs first
+    assert len(starts) == 4, starts
+    first = starts[:min(cores, 4)]
+    assert "start  sph a2.0" in first and "start  dem a2.0" in first, starts   # both longest at once
+    assert starts.index("start  dem a0.55") < starts.index("start  sph a0.55"), starts   # then the DEM
     widened = [line for line in p.stdout.splitlines() if line.startswith("widen ")]
     assert widened and all(line.startswith("widen  sph ") for line in widened), p.stdout
     assert all("2 threads" in line for line in widened), widened            # at most 2 for sph
     for stem in ("a0.55", "a2.0"):
         log = (res / "logs" / f"sph_{stem}.log").read_text()
         assert log.count("SIGUSR1") == sum(f"sph {stem}:" in line for line in widened), (stem, log)
+
+
+def test_start_order_puts_the_longest_sph_run_among_the_first():
+    """compare's start_order: DEM runs first, then SPH, each the longest
+    first, with the longest SPH run moved into the last of the first slots
+    (when it is not among them already); one slot: DEM first throughout."""
+    import importlib.machinery
+    import importlib.util
+    loader = importlib.machinery.SourceFileLoader("compare_script", os.path.join(SCRIPTS, "compare"))
+    spec = importlib.util.spec_from_loader("compare_script", loader)
+    compare = importlib.util.module_from_spec(spec)
+    loader.exec_module(compare)
+
+    class J:
+        def __init__(self, solver, seconds):
+            self.solver, self.seconds = solver, seconds
+
+        def __repr__(self):
+            return f"{self.solver}{self.seconds}"
+
+    jobs = [J("sph", 130), J("dem", 430), J("sph", 430), J("dem", 80), J("sph", 210), J("dem", 150)]
+    order = lambda slots: repr(compare.start_order(jobs, lambda j: j.seconds, slots))  # noqa: E731
+    assert order(2) == "[dem430, sph430, dem150, dem80, sph210, sph130]"
+    assert order(1) == "[dem430, dem150, dem80, sph430, sph210, sph130]"
+    assert order(3) == "[dem430, dem150, sph430, dem80, sph210, sph130]"
+    assert order(4) == "[dem430, dem150, dem80, sph430, sph210, sph130]"   # already among the first 4
+
+
+def test_run_time_estimates_rank_the_paper_set_by_its_measured_run_times():
+    """The estimates that order the runs count the steps to the expected
+    end (the cylinder past the geometric deposit's runout, plus the settle
+    window), not to t_max: on the paper set they rank the runs as the run
+    times measured on 2026-12-24 (DEM 77 / 157 / 432 s, SPH 131 / 213 / 431
+    s for a = 0.55 / 1.0 / 2.0); counted to t_max, the SPH a = 0.55 run
+    ranked above the a = 1.0 run."""
+    from collapse.case import estimated_end_time, estimated_run_seconds, load_case
+    cases = {a: load_case(os.path.join(ROOT, "cases", "paper", f"a{a}.toml")) for a in ("0.55", "1.0", "2.0")}
+    for a, c in cases.items():
+        assert 0.0 < estimated_end_time(c) < c["run"]["t_max"], a
+    measured = {("dem", "0.55"): 77, ("dem", "1.0"): 157, ("dem", "2.0"): 432,
+                ("sph", "0.55"): 131, ("sph", "1.0"): 213, ("sph", "2.0"): 431}
+    by_estimate = sorted(measured, key=lambda k: -estimated_run_seconds(cases[k[1]], k[0]))
+    # (the two a = 2.0 runs take the same time within a second: either first)
+    assert by_estimate[2:] == sorted(measured, key=lambda k: -measured[k])[2:], by_estimate
+    assert set(by_estimate[:2]) == {("dem", "2.0"), ("sph", "2.0")}
+    dynamic = dict(cases["1.0"], run=dict(cases["1.0"]["run"], end="t_max"))
+    assert estimated_end_time(dynamic) == dynamic["run"]["t_max"]
 
 
 def test_only_final_deposits_are_judged():
