@@ -37,7 +37,8 @@ def test_named_files_exist():
 
 # a code name in backticks (a function, type or Class::member), and a file
 IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(?:::[A-Za-z_][A-Za-z0-9_]*)*$")
-FILE = re.compile(r"^[A-Za-z0-9_\-/.]+\.(?:cpp|hpp|h|py|toml|in)$")
+# a source file, or one of the project's extensionless scripts (scripts/compare)
+FILE = re.compile(r"^(?:[A-Za-z0-9_\-/.]+\.(?:cpp|hpp|h|py|toml|in)|scripts/[a-z_]+)$")
 
 
 def test_architecture_names_code_that_exists():
