@@ -30,18 +30,17 @@
 namespace sph {
 
 // The arrays of one stage (predictor or corrector) that the pair functions
-// read. Material: positions P, velocities V, densities R, sigma/rho^2 sr2,
-// 1/rho inv_rho. Extras (mirrors [0, nm), then wall particles): positions ep,
+// read. Material: positions P and the pair records rec (pair_record.hpp:
+// position, velocity, density, 1/rho, sigma/rho^2). Extras (mirrors [0, nm), then wall particles): positions ep,
 // velocities ev, densities erho, 1/rho einv, sigma/rho^2 of the mirrors esr2,
 // -p/rho^2 of the wall particles wq, wall normals wn. Artificial stress R of
 // the material and the mirrors, and whether it is non-zero (tens).
 struct StageView {
-  const double *P = nullptr, *V = nullptr, *R = nullptr, *sr2 = nullptr, *inv_rho = nullptr;
+  const double *P = nullptr, *rec = nullptr;
   const double *ep = nullptr, *ev = nullptr, *erho = nullptr, *einv = nullptr, *esr2 = nullptr;
   const double *wq = nullptr, *wn = nullptr;
   const double *asR = nullptr, *easR = nullptr;
   const uint8_t *astens = nullptr, *eastens = nullptr;
-  const double* rec = nullptr;   // the material's records (pair_record.hpp)
   long nm = 0;         // number of mirrors (the first wall particle's extra index)
   double m = 0;        // particle mass
   double supp2 = 0;    // squared kernel support
@@ -51,13 +50,15 @@ struct StageView {
 struct ParticleI {
   double x[3], v[3], rho, inv_rho, T[6];  // T = sigma_i / rho_i^2
   ParticleI(const StageView& s, long i) {
+    using MR = MaterialRecord;
+    const double* r = s.rec + kRecord * i;
     for (int d = 0; d < 3; ++d) {
-      x[d] = s.P[3 * i + d];
-      v[d] = s.V[3 * i + d];
+      x[d] = r[MR::x + d];
+      v[d] = r[MR::v + d];
     }
-    rho = s.R[i];
-    inv_rho = s.inv_rho[i];
-    for (int c = 0; c < 6; ++c) T[c] = s.sr2[6 * i + c];
+    rho = r[MR::rho];
+    inv_rho = r[MR::inv_rho];
+    for (int c = 0; c < 6; ++c) T[c] = r[MR::sr2 + c];
   }
 };
 

@@ -31,10 +31,6 @@ struct RatesKernel {
                         bool half) {
     StageView v;
     v.P = s.x(half).data();
-    v.V = s.v(half).data();
-    v.R = s.density(half).data();
-    v.sr2 = r.sr2.data();
-    v.inv_rho = r.inv_rho.data();
     v.rec = r.rec.data();
     v.ep = x.pos.data();
     v.ev = x.vel.data();
@@ -54,9 +50,9 @@ struct RatesKernel {
     return v;
   }
 
-  // The stage's per-particle terms of the thread's even share [b, e): 1/rho,
-  // sigma/rho^2, the artificial stress R, and the pair records
-  // (pair_record.hpp).
+  // The stage's per-particle terms of the thread's even share [b, e): the
+  // pair records (pair_record.hpp: with 1/rho and sigma/rho^2), the
+  // artificial stress R.
   static void prepare(const PairContext& c, const ParticleState& s, bool half, long b, long e, StageRates& r) {
     const double* R = s.density(half).data();
     const double* S = s.stress(half).data();
@@ -64,10 +60,10 @@ struct RatesKernel {
     const double* U = s.v(half).data();
     for (long i = b; i < e; ++i) {
       const double ir = 1.0 / R[i];
-      r.inv_rho[i] = ir;
       const double ir2 = ir * ir;
-      for (int k = 0; k < 6; ++k) r.sr2[6 * i + k] = S[6 * i + k] * ir2;
-      MaterialRecord::write(r.rec.data() + kRecord * i, X + 3 * i, R[i], U + 3 * i, ir, &r.sr2[6 * i]);
+      double sr2[6];
+      for (int k = 0; k < 6; ++k) sr2[k] = S[6 * i + k] * ir2;
+      MaterialRecord::write(r.rec.data() + kRecord * i, X + 3 * i, R[i], U + 3 * i, ir, sr2);
       if constexpr (AS) r.astens[i] = c.as.tensor(S + 6 * i, R[i], &r.asR[6 * i]);
     }
   }

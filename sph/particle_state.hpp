@@ -53,8 +53,9 @@ struct ParticleState {
 // the wall particles, nw), then adds them in thread order into thread 0's:
 // acc[0], drho[0], L[0], wdrho[0] are the totals the integrator reads (the
 // same for a given thread count, whatever the timing).
-// Per particle the stage's terms the pairs share: sigma/rho^2 (sr2, n x 6),
-// 1/rho, the artificial stress R and whether it is non-zero (asR, astens,
+// Per particle the stage's terms the pairs share: its pair record (rec:
+// position, velocity, density, 1/rho and sigma/rho^2, pair_record.hpp),
+// the artificial stress R and whether it is non-zero (asR, astens,
 // only when the artificial stress is on); and two normal forces per unit mass
 // for the Coulomb friction of the integrator: the mirrors' vertical force
 // mirror_az (the base) and the cylinder's inward force wall_an.
@@ -63,7 +64,7 @@ struct ParticleState {
 // vertical force; sum: their total over the threads.
 struct StageRates {
   std::vector<std::vector<double>> acc, drho, L, wdrho;
-  std::vector<double> sr2, inv_rho, mirror_az, wall_an;
+  std::vector<double> mirror_az, wall_an;
   RecordVector rec;  // the material's pair records (pair_record.hpp)
   std::vector<double> asR;
   std::vector<uint8_t> astens;

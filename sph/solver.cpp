@@ -77,8 +77,6 @@ void Solver::set_particles(const std::vector<double>& pos, const std::vector<dou
 void Solver::size_buffers() {
   const std::size_t n = state_.n;
   StageRates& r = rates_;
-  r.sr2.resize(6 * n);
-  r.inv_rho.resize(n);
   r.rec.assign(kRecord * n, 0.0);
   r.mirror_az.assign(n, 0.0);
   r.wall_an.assign(n, 0.0);

@@ -22,6 +22,7 @@ if HERE not in sys.path:
     sys.path.insert(0, HERE)
 
 from collapse.figures import OUTPUT_PATTERN  # noqa: E402
+from conftest import load_script  # noqa: E402
 from fake_run import write_fake_run  # noqa: E402
 
 A_VALUES = (0.55, 1.0, 2.0)
@@ -182,12 +183,7 @@ def test_missing_outputs_are_na(tmp_path):
 def test_up_to_date_decision(tmp_path):
     """A completed output with a matching sidecar is reused, also after a
     comment is added to its case; a case whose values changed is not."""
-    import importlib.machinery
-    import importlib.util
-    loader = importlib.machinery.SourceFileLoader("compare_mod", os.path.join(SCRIPTS, "compare"))
-    spec = importlib.util.spec_from_loader("compare_mod", loader)
-    cmp = importlib.util.module_from_spec(spec)
-    loader.exec_module(cmp)
+    cmp = load_script("compare")
     set_dir, res = make_set(tmp_path, solvers=("sph",))
     case = str(set_dir / "a1.0.toml")
     # a loadable case (the demo's, resolved into one file), so that the
@@ -321,12 +317,7 @@ def test_start_order_puts_the_longest_sph_run_among_the_first():
     """compare's start_order: DEM runs first, then SPH, each the longest
     first, with the longest SPH run moved into the last of the first slots
     (when it is not among them already); one slot: DEM first throughout."""
-    import importlib.machinery
-    import importlib.util
-    loader = importlib.machinery.SourceFileLoader("compare_script", os.path.join(SCRIPTS, "compare"))
-    spec = importlib.util.spec_from_loader("compare_script", loader)
-    compare = importlib.util.module_from_spec(spec)
-    loader.exec_module(compare)
+    compare = load_script("compare")
 
     class J:
         def __init__(self, solver, seconds):

@@ -59,8 +59,6 @@ sph::StageRates rates(std::size_t n, int T) {
   r.drho.assign(T, std::vector<double>(n, 0.0));
   r.L.assign(T, std::vector<double>(9 * n, 0.0));
   r.wdrho.assign(T, {});
-  r.sr2.resize(6 * n);
-  r.inv_rho.resize(n);
   r.rec.assign(sph::kRecord * n, 0.0);
   r.mirror_az.assign(n, 0.0);
   r.wall_an.assign(n, 0.0);
